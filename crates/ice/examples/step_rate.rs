@@ -70,5 +70,10 @@ fn main() {
         let (cpu, wall) = (cpu_seconds() - c0, w0.elapsed().as_secs_f64());
         let updates = (n * n * n * steps) as f64;
         println!("explicit step 64^3, {nm} material(s), {threads} thread(s): {:.2} M cell-updates per CPU-second ({:.2} M per wall-second)", updates / cpu / 1e6, updates / wall / 1e6);
+        // Bytes moved: at least every byte of the state and work arrays read once and written
+        // once per step (the face arrays are streamed, neighbours come from cache).
+        let bytes = 2.0 * s.memory_per_cell();
+        let gbs = bytes * updates / wall / 1e9;
+        println!("  {:.0} bytes per cell, >= {bytes:.0} bytes moved per cell-update: {gbs:.1} GB/s, {:.1}% of the 94 GB/s STREAM triad (2 threads)", s.memory_per_cell(), 100.0 * gbs / 94.0);
     });
 }

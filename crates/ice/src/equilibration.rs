@@ -124,13 +124,18 @@ pub(crate) fn equilibrate_cell(
     let mut void = 0.0;
     let mut iterations = 0;
     let solids_present = inp.solids.iter().any(|s| s.theta0 > 0.0);
+    // The partials of a single material filling the cell, reused for its outputs.
+    let mut single = None;
     if n_present == 1 && !solids_present {
         // One material fills the cell: invert its EOS directly.
         let k = (0..ne).find(|&k| present(k)).unwrap_or(0);
         let rho = inp.mass[k] / v;
         // With a cut-off, a density too low for the EOS (a nearly empty cell) is cavitated.
-        p = match (inp.eos[k].pressure(rho, inp.energy[k]), inp.cavitation) {
-            (Ok(p), _) => p,
+        p = match (inp.eos[k].partials(rho, inp.energy[k]), inp.cavitation) {
+            (Ok(pp), _) => {
+                single = Some(pp);
+                pp.pressure
+            }
             (Err(_), Some(pc)) => pc - 1.0,
             (Err(e), None) => return Err(fail(0, f64::NAN, f64::NAN, e.to_string())),
         };
@@ -254,9 +259,12 @@ pub(crate) fn equilibrate_cell(
         // One material filling the cell: its state is (m / V, e); no density inversion.
         let k = (0..ne).find(|&k| present(k)).unwrap_or(0);
         let rho = inp.mass[k] / v;
-        let pp = inp.eos[k]
-            .partials(rho, inp.energy[k])
-            .map_err(|e| fail(0, p, f64::NAN, e.to_string()))?;
+        let pp = match single {
+            Some(pp) => pp,
+            None => inp.eos[k]
+                .partials(rho, inp.energy[k])
+                .map_err(|e| fail(0, p, f64::NAN, e.to_string()))?,
+        };
         let c2 = pp.sound_speed_squared(rho);
         if !(c2 > 0.0) || !c2.is_finite() {
             return Err(fail(

@@ -7,6 +7,35 @@ use crate::config::Geometry;
 use crate::error::IceError;
 use grid::{Boundaries, BoundaryKind, Grid};
 
+/// Division by a fixed divisor with one 64x64->128 multiply instead of a hardware division
+/// (Lemire, Kaser & Kurz 2019, "Faster remainder by direct computation", Softw. Pract. Exp.
+/// 49): with `M = floor((2^64 - 1) / d) + 1`, `floor(n / d) = (M n) >> 64` exactly for all
+/// `n, d < 2^32`. The cell and face counts are checked against that bound.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct InvariantDivisor {
+    d: u64,
+    m: u64,
+}
+
+impl InvariantDivisor {
+    pub(crate) fn new(d: usize) -> Self {
+        let d = d.max(1) as u64;
+        // d = 1 would need M = 2^64; it is special-cased in `div`.
+        let m = if d == 1 { 0 } else { u64::MAX / d + 1 };
+        InvariantDivisor { d, m }
+    }
+
+    /// `(n / d, n % d)` for `n < 2^32`.
+    #[inline]
+    pub(crate) fn div_rem(self, n: usize) -> (usize, usize) {
+        if self.d == 1 {
+            return (n, 0);
+        }
+        let q = ((self.m as u128 * n as u128) >> 64) as u64;
+        (q as usize, n - (q * self.d) as usize)
+    }
+}
+
 /// Precomputed geometry of the step.
 #[derive(Debug, Clone)]
 pub struct Layout {
@@ -28,6 +57,9 @@ pub struct Layout {
     pub(crate) area_x: Vec<f64>,
     /// Areas of y and z faces (Cartesian only; index by axis).
     pub(crate) area: [f64; 3],
+    /// Divisors by n[0], n[1] (cell coordinates) and by fdim[a][0], fdim[a][1] (faces).
+    cell_div: [InvariantDivisor; 2],
+    face_div: [[InvariantDivisor; 2]; 3],
 }
 
 impl Layout {
@@ -56,6 +88,15 @@ impl Layout {
             return Err(IceError::Setup(format!(
                 "{geometry:?} geometry needs 1 cell in y and z and x_lower >= 0 (got cells {n:?}, x_lower {})",
                 lower[0]
+            )));
+        }
+        let largest = (0..3)
+            .map(|a| fdim[a][0] * fdim[a][1] * fdim[a][2])
+            .max()
+            .unwrap_or(0);
+        if largest >= 1 << 32 {
+            return Err(IceError::Setup(format!(
+                "{ncells} cells exceed the 2^32 faces per axis this solver indexes"
             )));
         }
         let perp = dx[1] * dx[2];
@@ -87,6 +128,8 @@ impl Layout {
             volume_x,
             area_x,
             area: [dx[1] * dx[2], dx[0] * dx[2], dx[0] * dx[1]],
+            cell_div: [InvariantDivisor::new(n[0]), InvariantDivisor::new(n[1])],
+            face_div: fdim.map(|d| [InvariantDivisor::new(d[0]), InvariantDivisor::new(d[1])]),
         })
     }
 
@@ -108,9 +151,9 @@ impl Layout {
     /// Cell coordinates of cell index `c`.
     #[inline]
     pub fn coords(&self, c: usize) -> [usize; 3] {
-        let i = c % self.n[0];
-        let r = c / self.n[0];
-        [i, r % self.n[1], r / self.n[1]]
+        let (r, i) = self.cell_div[0].div_rem(c);
+        let (k, j) = self.cell_div[1].div_rem(r);
+        [i, j, k]
     }
 
     /// Cell index of coordinates.
@@ -152,10 +195,9 @@ impl Layout {
     /// Face coordinates of face `f` normal to `axis`.
     #[inline]
     pub(crate) fn face_coords(&self, axis: usize, f: usize) -> [usize; 3] {
-        let d = &self.fdim[axis];
-        let i = f % d[0];
-        let r = f / d[0];
-        [i, r % d[1], r / d[1]]
+        let (r, i) = self.face_div[axis][0].div_rem(f);
+        let (k, j) = self.face_div[axis][1].div_rem(r);
+        [i, j, k]
     }
 
     /// Area of the face normal to `axis` at face coordinates `ijk`.
@@ -191,5 +233,52 @@ impl Layout {
     #[inline]
     pub(crate) fn boundary(&self, axis: usize, upper: bool) -> BoundaryKind {
         self.boundaries.side(axis, upper)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::InvariantDivisor;
+
+    #[test]
+    fn invariant_division_is_exact() {
+        let divisors = [
+            1usize,
+            2,
+            3,
+            7,
+            64,
+            65,
+            100,
+            129,
+            1000,
+            4097,
+            65_536,
+            1 << 20,
+            999_983,
+        ];
+        let mut numerators: Vec<usize> = (0..5000).collect();
+        numerators.extend([
+            u32::MAX as usize,
+            u32::MAX as usize - 1,
+            1 << 31,
+            (1 << 31) - 1,
+        ]);
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..20_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            numerators.push((x >> 32) as usize);
+        }
+        for &d in &divisors {
+            let fd = InvariantDivisor::new(d);
+            for &n in &numerators {
+                assert_eq!(fd.div_rem(n), (n / d, n % d), "{n} / {d}");
+            }
+            for m in [d - 1, d, d + 1, 2 * d - 1, 2 * d] {
+                assert_eq!(fd.div_rem(m), (m / d, m % d));
+            }
+        }
     }
 }

@@ -703,6 +703,17 @@ impl IceSolver {
         );
         let materials = &self.materials;
         let state_volume = &self.state.volume;
+        let fill_solids = |sol: &mut [SolidInCell; MAX_MATERIALS], c: usize, v: f64| {
+            for q in 0..ns {
+                let j = c * ns + q;
+                sol[q] = SolidInCell {
+                    theta0: solid_vol[j] / v,
+                    kappa: solid_kappa[q],
+                    p_ref: solid_pref[j],
+                    mass: mass_all[c * nmt + nm + q],
+                };
+            }
+        };
         let cell = |c: usize,
                     rho0: &mut [f64],
                     theta: &mut [f64],
@@ -721,14 +732,8 @@ impl IceSolver {
                 p_ref: 0.0,
                 mass: 0.0,
             }; MAX_MATERIALS];
-            for q in 0..ns {
-                let j = c * ns + q;
-                sol[q] = SolidInCell {
-                    theta0: solid_vol[j] / v,
-                    kappa: solid_kappa[q],
-                    p_ref: solid_pref[j],
-                    mass: mass_all[c * nmt + nm + q],
-                };
+            if ns > 0 {
+                fill_solids(&mut sol, c, v);
             }
             let inp = CellInput {
                 eos,
@@ -923,47 +928,72 @@ impl IceSolver {
                 (&s.mass_all, &s.vel, &s.rho0, &s.theta, &s.p_eq);
             let (uf, vflux, vh) = (&mut s.uf[a], &mut s.vflux[a], &mut s.vh[a]);
             let dx = l.dx[a];
+            let inv_dx = 1.0 / dx;
             let body = |ijk: [usize; 3], ufc: &mut [f64], vfl: &mut f64, vhc: &mut [f64]| {
                 let (left, right) = l.face_cells(a, ijk);
-                let mut u = [[0.0f64; 3]; MAX_MATERIALS];
                 let mut flux = 0.0;
                 match (left, right) {
+                    (Some(lc), Some(rc)) if nmt == 1 && !implicit => {
+                        // One material, explicit: the same formulas without the exchange.
+                        let (vl, vr) = (l.volume(lc), l.volume(rc));
+                        let (rl, rr) = (mass_all[lc] * vr, mass_all[rc] * vl);
+                        let adv = if rl + rr > 0.0 {
+                            (rl * vel[lc * 3 + a] + rr * vel[rc * 3 + a]) / (rl + rr)
+                        } else {
+                            0.0
+                        };
+                        let vhk = 2.0 / (rho0[lc] + rho0[rc]);
+                        let w = adv - dt * vhk * ((p_eq[rc] - p_eq[lc]) * inv_dx) + dt * g[a];
+                        ufc[0] = w;
+                        flux = w * if w > 0.0 { theta[lc] } else { theta[rc] };
+                    }
                     (Some(lc), Some(rc)) => {
                         let (vl, vr) = (l.volume(lc), l.volume(rc));
-                        let (pl, pr) = (p_eq[lc], p_eq[rc]);
+                        let dpdx = (p_eq[rc] - p_eq[lc]) * inv_dx;
+                        let mut u = [0.0f64; MAX_MATERIALS];
                         let mut wmass = [0.0; MAX_MATERIALS];
-                        let mut wth = [0.0; MAX_MATERIALS];
-                        let mut wrho = [0.0; MAX_MATERIALS];
                         for k in 0..nmt {
                             let (il, ir) = (lc * nmt + k, rc * nmt + k);
-                            let (rl, rr) = (mass_all[il] / vl, mass_all[ir] / vr);
+                            let (ml, mr) = (mass_all[il], mass_all[ir]);
+                            // Density-weighted advected velocity (cell densities m / V).
+                            let (rl, rr) = (ml * vr, mr * vl);
                             let adv = if rl + rr > 0.0 {
                                 (rl * vel[il * 3 + a] + rr * vel[ir * 3 + a]) / (rl + rr)
                             } else {
                                 0.0
                             };
-                            let (sl, sr) = (1.0 / rho0[il], 1.0 / rho0[ir]);
-                            let vhk = 2.0 * sl * sr / (sl + sr);
+                            // Harmonic mean of the specific volumes, 2 / (rho0_l + rho0_r).
+                            let vhk = 2.0 / (rho0[il] + rho0[ir]);
                             if implicit {
                                 vhc[k] = vhk;
                             }
-                            u[k][0] = adv - dt * vhk * (pr - pl) / dx + dt * g[a];
+                            u[k] = adv - dt * vhk * dpdx + dt * g[a];
                             if need_face_weights {
-                                wmass[k] = 0.5 * (rl + rr);
-                                wth[k] = 0.5 * (theta[il] + theta[ir]);
-                                wrho[k] = 0.5 * (rho0[il] + rho0[ir]);
+                                wmass[k] = 0.5 * (ml / vl + mr / vr);
                             }
                         }
                         // A single material has nothing to exchange with.
                         if nmt > 1 {
+                            let mut wth = [0.0; MAX_MATERIALS];
+                            let mut wrho = [0.0; MAX_MATERIALS];
+                            let mut u3 = [[0.0f64; 3]; MAX_MATERIALS];
+                            for k in 0..nmt {
+                                let (il, ir) = (lc * nmt + k, rc * nmt + k);
+                                wth[k] = 0.5 * (theta[il] + theta[ir]);
+                                wrho[k] = 0.5 * (rho0[il] + rho0[ir]);
+                                u3[k][0] = u[k];
+                            }
                             exchange_velocities(
                                 exchange,
                                 dt,
                                 &wmass[..nmt],
                                 &wth[..nmt],
                                 &wrho[..nmt],
-                                &mut u[..nmt],
+                                &mut u3[..nmt],
                             );
+                            for k in 0..nmt {
+                                u[k] = u3[k][0];
+                            }
                         }
                         if implicit && matches!(exchange, MomentumExchange::Infinite) {
                             // Infinite exchange moves the materials together: the Dp gradient
@@ -981,7 +1011,7 @@ impl IceSolver {
                             }
                         }
                         for k in 0..nmt {
-                            let w = u[k][0];
+                            let w = u[k];
                             ufc[k] = w;
                             let th = if w > 0.0 {
                                 theta[lc * nmt + k]
@@ -1316,143 +1346,170 @@ impl IceSolver {
             &s.solid_any,
         );
         let en_chunk = if thermal { nm } else { 1 };
+        // Placeholders for absent per-cell data (one untouched element per cell; calloc'd
+        // zero pages, so they cost neither page faults nor bandwidth).
         let mut dummy = Vec::new();
         let en_l: &mut Vec<f64> = if thermal { &mut s.en_l } else { &mut dummy };
         if !thermal {
-            en_l.resize(n, 0.0);
+            *en_l = vec![0.0; n];
         }
         let dvel_chunk = (3 * ns).max(1);
         let dvol_chunk = ns.max(1);
-        let mut dvel_dummy = Vec::new();
-        let mut dvol_dummy = Vec::new();
+        let (mut dvel_dummy, mut dvol_dummy) = if ns > 0 {
+            (Vec::new(), Vec::new())
+        } else {
+            (vec![0.0; n], vec![0.0; n])
+        };
         let (solid_dvel, solid_dvol): (&mut Vec<f64>, &mut Vec<f64>) = if ns > 0 {
             (&mut s.solid_dvel, &mut s.solid_dvol)
         } else {
-            dvel_dummy.resize(n * 3, 0.0);
-            dvol_dummy.resize(n, 0.0);
             (&mut dvel_dummy, &mut dvol_dummy)
         };
-        (
-            s.vel_l.par_chunks_mut(3 * nmt),
-            s.mom_l.par_chunks_mut(3 * nm),
-            s.vol_l.par_chunks_mut(nm),
-            en_l.par_chunks_mut(en_chunk),
-            solid_dvel.par_chunks_mut(dvel_chunk),
-            solid_dvol.par_chunks_mut(dvol_chunk),
-        )
-            .into_par_iter()
-            .with_min_len(MIN_LEN)
-            .enumerate()
-            .for_each(|(c, (vl, ml, vol, en, sdv, sdvol))| {
-                let v = l.volume(c);
-                let ijk = l.coords(c);
-                let base = c * nmt;
-                let mut grad = [0.0; 3];
-                let mut work = 0.0;
-                for a in 0..3 {
-                    if l.active[a] {
-                        let mut hi = ijk;
-                        hi[a] += 1;
-                        let (fl, fh) = (l.face(a, ijk), l.face(a, hi));
-                        grad[a] = (pf[a][fh] - pf[a][fl]) / l.dx[a];
-                        work -= dt
-                            * (l.face_area(a, hi) * pf[a][fh] * vflux[a][fh]
-                                - l.face_area(a, ijk) * pf[a][fl] * vflux[a][fl]);
-                    }
+        let inv_dx = l.dx.map(|d| 1.0 / d);
+        let cell = |c: usize,
+                    vl: &mut [f64],
+                    ml: &mut [f64],
+                    vol: &mut [f64],
+                    en: &mut [f64],
+                    sdv: &mut [f64],
+                    sdvol: &mut [f64]| {
+            let v = l.volume(c);
+            let ijk = l.coords(c);
+            let base = c * nmt;
+            let mut grad = [0.0; 3];
+            let mut work = 0.0;
+            for a in 0..3 {
+                if l.active[a] {
+                    let mut hi = ijk;
+                    hi[a] += 1;
+                    let (fl, fh) = (l.face(a, ijk), l.face(a, hi));
+                    grad[a] = (pf[a][fh] - pf[a][fl]) * inv_dx[a];
+                    work -= dt
+                        * (l.face_area(a, hi) * pf[a][fh] * vflux[a][fh]
+                            - l.face_area(a, ijk) * pf[a][fl] * vflux[a][fl]);
                 }
-                let theta_sum: f64 = theta[base..base + nmt].iter().sum();
-                let mut u = [[0.0f64; 3]; MAX_MATERIALS];
-                for k in 0..nmt {
-                    let i = base + k;
-                    let m = mass_all[i];
+            }
+            let theta_sum: f64 = theta[base..base + nmt].iter().sum();
+            let mut u = [[0.0f64; 3]; MAX_MATERIALS];
+            for k in 0..nmt {
+                let i = base + k;
+                let m = mass_all[i];
+                for d in 0..3 {
+                    u[k][d] = vel[i * 3 + d];
+                }
+                if m > 0.0 {
+                    // The material's share of the pressure force per unit mass.
+                    let share = -v * (theta[i] / theta_sum) / m;
                     for d in 0..3 {
-                        u[k][d] = vel[i * 3 + d];
-                    }
-                    if m > 0.0 {
-                        let th = theta[i] / theta_sum;
-                        for d in 0..3 {
-                            let mut acc = -v * th * grad[d] / m + g[d];
-                            if k >= nm {
-                                acc += solid_acc[(c * ns + k - nm) * 3 + d];
-                            }
-                            u[k][d] += dt * acc;
+                        let mut acc = share * grad[d] + g[d];
+                        if k >= nm {
+                            acc += solid_acc[(c * ns + k - nm) * 3 + d];
                         }
+                        u[k][d] += dt * acc;
                     }
                 }
-                exchange_velocities(
-                    exchange,
-                    dt,
-                    &mass_all[base..base + nmt],
-                    &theta[base..base + nmt],
-                    &rho0[base..base + nmt],
-                    &mut u[..nmt],
-                );
-                let dpc = dp[c];
-                let mut dke_total = 0.0;
-                for k in 0..nmt {
-                    for d in 0..3 {
-                        vl[k * 3 + d] = u[k][d];
-                    }
+            }
+            exchange_velocities(
+                exchange,
+                dt,
+                &mass_all[base..base + nmt],
+                &theta[base..base + nmt],
+                &rho0[base..base + nmt],
+                &mut u[..nmt],
+            );
+            let dpc = dp[c];
+            let mut dke_total = 0.0;
+            for k in 0..nmt {
+                for d in 0..3 {
+                    vl[k * 3 + d] = u[k][d];
                 }
+            }
+            for k in 0..nm {
+                let i = base + k;
+                let m = mass_all[i];
+                for d in 0..3 {
+                    ml[k * 3 + d] = m * u[k][d];
+                }
+                vol[k] = if m > 0.0 {
+                    v * theta[i] * (1.0 - kappa[i] * dpc)
+                } else {
+                    0.0
+                };
+            }
+            if thermal {
+                let mut dke = [0.0; MAX_MATERIALS];
                 for k in 0..nm {
                     let i = base + k;
                     let m = mass_all[i];
+                    let mut k2 = 0.0;
+                    let mut k1 = 0.0;
                     for d in 0..3 {
-                        ml[k * 3 + d] = m * u[k][d];
+                        k2 += u[k][d] * u[k][d];
+                        k1 += vel[i * 3 + d] * vel[i * 3 + d];
                     }
-                    vol[k] = if m > 0.0 {
-                        v * theta[i] * (1.0 - kappa[i] * dpc)
-                    } else {
+                    dke[k] = 0.5 * m * (k2 - k1);
+                    dke_total += dke[k];
+                }
+                // Each material's own isentropic work p dV (trapezoidal pressure), the
+                // rest of the conservative cell work (dissipation) shared by mass.
+                let p_mid = p_eq[c] + 0.5 * dpc;
+                let mut pdv = [0.0; MAX_MATERIALS];
+                let mut pdv_total = 0.0;
+                let mut m_e = 0.0;
+                for k in 0..nm {
+                    let i = base + k;
+                    if mass_all[i] > 0.0 {
+                        pdv[k] = v * theta[i] * kappa[i] * p_mid * dpc;
+                        pdv_total += pdv[k];
+                        m_e += mass_all[i];
+                    }
+                }
+                let rest = work - dke_total - pdv_total;
+                for k in 0..nm {
+                    let i = base + k;
+                    let old = st.energy[c * nm + k];
+                    en[k] = if mass_all[i] <= 0.0 {
                         0.0
+                    } else if solid_any[c] {
+                        old + dke[k] + pdv[k]
+                    } else {
+                        old + dke[k] + pdv[k] + mass_all[i] / m_e * rest
                     };
                 }
-                if thermal {
-                    let mut dke = [0.0; MAX_MATERIALS];
-                    for k in 0..nm {
-                        let i = base + k;
-                        let m = mass_all[i];
-                        let mut k2 = 0.0;
-                        let mut k1 = 0.0;
-                        for d in 0..3 {
-                            k2 += u[k][d] * u[k][d];
-                            k1 += vel[i * 3 + d] * vel[i * 3 + d];
-                        }
-                        dke[k] = 0.5 * m * (k2 - k1);
-                        dke_total += dke[k];
-                    }
-                    // Each material's own isentropic work p dV (trapezoidal pressure), the
-                    // rest of the conservative cell work (dissipation) shared by mass.
-                    let p_mid = p_eq[c] + 0.5 * dpc;
-                    let mut pdv = [0.0; MAX_MATERIALS];
-                    let mut pdv_total = 0.0;
-                    let mut m_e = 0.0;
-                    for k in 0..nm {
-                        let i = base + k;
-                        if mass_all[i] > 0.0 {
-                            pdv[k] = v * theta[i] * kappa[i] * p_mid * dpc;
-                            pdv_total += pdv[k];
-                            m_e += mass_all[i];
-                        }
-                    }
-                    let rest = work - dke_total - pdv_total;
-                    for k in 0..nm {
-                        let i = base + k;
-                        let old = st.energy[c * nm + k];
-                        en[k] = if mass_all[i] <= 0.0 {
-                            0.0
-                        } else if solid_any[c] {
-                            old + dke[k] + pdv[k]
-                        } else {
-                            old + dke[k] + pdv[k] + mass_all[i] / m_e * rest
-                        };
-                    }
+            }
+            for q in 0..ns {
+                let i = base + nm + q;
+                for d in 0..3 {
+                    sdv[q * 3 + d] = u[nm + q][d] - vel[i * 3 + d];
                 }
-                for q in 0..ns {
-                    let i = base + nm + q;
-                    for d in 0..3 {
-                        sdv[q * 3 + d] = u[nm + q][d] - vel[i * 3 + d];
-                    }
-                    sdvol[q] = -v * theta[i] * kappa[i] * dpc;
+                sdvol[q] = -v * theta[i] * kappa[i] * dpc;
+            }
+        };
+        // Rows of cells: one item of the parallel iterator per row.
+        let n0 = l.n[0];
+        let sizes = [3 * nmt, 3 * nm, nm, en_chunk, dvel_chunk, dvol_chunk];
+        (
+            s.vel_l.par_chunks_mut(sizes[0] * n0),
+            s.mom_l.par_chunks_mut(sizes[1] * n0),
+            s.vol_l.par_chunks_mut(sizes[2] * n0),
+            en_l.par_chunks_mut(sizes[3] * n0),
+            solid_dvel.par_chunks_mut(sizes[4] * n0),
+            solid_dvol.par_chunks_mut(sizes[5] * n0),
+        )
+            .into_par_iter()
+            .with_min_len((MIN_LEN / n0).max(1))
+            .enumerate()
+            .for_each(|(r, (vl, ml, vol, en, sdv, sdvol))| {
+                for i in 0..n0 {
+                    cell(
+                        i + n0 * r,
+                        &mut vl[i * sizes[0]..(i + 1) * sizes[0]],
+                        &mut ml[i * sizes[1]..(i + 1) * sizes[1]],
+                        &mut vol[i * sizes[2]..(i + 1) * sizes[2]],
+                        &mut en[i * sizes[3]..(i + 1) * sizes[3]],
+                        &mut sdv[i * sizes[4]..(i + 1) * sizes[4]],
+                        &mut sdvol[i * sizes[5]..(i + 1) * sizes[5]],
+                    );
                 }
             });
     }
@@ -1533,6 +1590,40 @@ impl IceSolver {
             let area = l.face_area(a, ijk);
             let dx = l.dx[a];
             let uf = &s.uf[a];
+            if nm == 1 {
+                // One material: no volume-fraction reconstruction, the face carries the
+                // donor's volume fraction.
+                let w = uf[f * nmt];
+                let u_cell = match (left, right, w > 0.0) {
+                    _ if w == 0.0 => None,
+                    (Some(lc), _, true) => Some((lc, true)),
+                    (None, Some(rc), true) => Some((rc, false)),
+                    (_, Some(rc), false) => Some((rc, false)),
+                    (Some(lc), None, false) => Some((lc, true)),
+                    (None, None, _) => None,
+                };
+                let Some((uc, high_side)) = u_cell.filter(|&(c, _)| present(c, 0)) else {
+                    out.fill(0.0);
+                    return;
+                };
+                let qu = spec(uc, 0);
+                let mut q = qu;
+                let t = if high_side { ijk[a] - 1 } else { ijk[a] };
+                if second && left.is_some() && right.is_some() && t > 0 && t + 1 < l.n[a] {
+                    let (cm, cp) = (uc - l.stride[a], uc + l.stride[a]);
+                    let qm = if present(cm, 0) { spec(cm, 0) } else { qu };
+                    let qp = if present(cp, 0) { spec(cp, 0) } else { qu };
+                    let nu = (w * dt / dx).abs().min(1.0);
+                    let sgn = if high_side { 0.5 } else { -0.5 } * (1.0 - nu);
+                    for j in 1..6 {
+                        q[j] = qu[j] + sgn * van_leer(qu[j] - qm[j], qp[j] - qu[j]);
+                    }
+                }
+                let vf = qu[0] * w * area * dt;
+                let mf = q[1] * vf;
+                out.copy_from_slice(&[mf, mf * q[2], mf * q[3], mf * q[4], vf, mf * q[5]]);
+                return;
+            }
             let mut theta_f = [0.0; MAX_MATERIALS];
             let mut theta_donor = [0.0; MAX_MATERIALS];
             let mut donor = [usize::MAX; MAX_MATERIALS];
@@ -1630,77 +1721,99 @@ impl IceSolver {
         let mut dummy = Vec::new();
         let energy: &mut Vec<f64> = if thermal { &mut st.energy } else { &mut dummy };
         if !thermal {
-            energy.resize(n, 0.0);
+            *energy = vec![0.0; n];
         }
+        // Cell c = i + n0 r (row r = j + n1 k) has its lower faces at c + r (x faces),
+        // c + n0 k (y faces) and c (z faces); the upper ones one face stride further.
+        let n0 = l.n[0];
+        let n1 = l.n[1];
+        let fs = [0, 1, 2].map(|a| l.face_stride(a) * nm * 6);
         let bad = (
-            st.mass.par_chunks_mut(nm),
-            st.momentum.par_chunks_mut(3 * nm),
-            st.volume.par_chunks_mut(nm),
-            energy.par_chunks_mut(energy_chunk),
+            st.mass.par_chunks_mut(nm * n0),
+            st.momentum.par_chunks_mut(3 * nm * n0),
+            st.volume.par_chunks_mut(nm * n0),
+            energy.par_chunks_mut(energy_chunk * n0),
         )
             .into_par_iter()
-            .with_min_len(MIN_LEN)
+            .with_min_len((MIN_LEN / n0).max(1))
             .enumerate()
-            .filter_map(|(c, (mass, mom, vol, en))| {
-                // Net inflow: old value, then per active axis + lower face - upper face.
-                let ijk = l.coords(c);
-                let mut flo = [0usize; 3];
-                let mut fhi = [0usize; 3];
-                for a in 0..3 {
-                    if l.active[a] {
-                        flo[a] = l.face(a, ijk) * nm * 6;
-                        fhi[a] = flo[a] + l.face_stride(a) * nm * 6;
-                    }
-                }
-                let net = |k: usize, j: usize, old: f64| -> f64 {
-                    let mut v = old;
+            .filter_map(|(r, (mass_r, mom_r, vol_r, en_r))| {
+                let kk = r / n1;
+                let mut problem = None;
+                for i in 0..n0 {
+                    let c = i + n0 * r;
+                    let (mass, mom, vol) = (
+                        &mut mass_r[i * nm..(i + 1) * nm],
+                        &mut mom_r[i * 3 * nm..(i + 1) * 3 * nm],
+                        &mut vol_r[i * nm..(i + 1) * nm],
+                    );
+                    let en = &mut en_r[i * energy_chunk..(i + 1) * energy_chunk];
+                    // Net inflow: old value, then per active axis + lower face - upper face.
+                    let face_lo = [c + r, c + n0 * kk, c];
+                    let mut lo: [&[f64]; 3] = [&[], &[], &[]];
+                    let mut hi: [&[f64]; 3] = [&[], &[], &[]];
                     for a in 0..3 {
                         if l.active[a] {
-                            v += adv_flux[a][flo[a] + k * 6 + j];
-                            v -= adv_flux[a][fhi[a] + k * 6 + j];
+                            let b = face_lo[a] * nm * 6;
+                            lo[a] = &adv_flux[a][b..b + nm * 6];
+                            hi[a] = &adv_flux[a][b + fs[a]..b + fs[a] + nm * 6];
                         }
                     }
-                    v
-                };
-                let mut new_mass = [0.0f64; MAX_MATERIALS];
-                for k in 0..nm {
-                    new_mass[k] = net(k, 0, mass_all[c * nmt + k]);
+                    let net = |k: usize, j: usize, old: f64| -> f64 {
+                        let mut v = old;
+                        for a in 0..3 {
+                            if l.active[a] {
+                                v += lo[a][k * 6 + j];
+                                v -= hi[a][k * 6 + j];
+                            }
+                        }
+                        v
+                    };
+                    let mut new_mass = [0.0f64; MAX_MATERIALS];
+                    for k in 0..nm {
+                        new_mass[k] = net(k, 0, mass_all[c * nmt + k]);
+                    }
+                    // Round-off residues (negative or below 1e-100 of the cell's mass, where
+                    // specific values would overflow) are dropped.
+                    let cell_mass: f64 = new_mass[..nm].iter().map(|x| x.max(0.0)).sum();
+                    for k in 0..nm {
+                        let ik = c * nm + k;
+                        let q = [
+                            new_mass[k],
+                            net(k, 1, mom_l[ik * 3]),
+                            net(k, 2, mom_l[ik * 3 + 1]),
+                            net(k, 3, mom_l[ik * 3 + 2]),
+                            net(k, 4, vol_l[ik]),
+                            net(k, 5, if thermal { en_l[ik] } else { 0.0 }),
+                        ];
+                        let (mut m, mut v) = (q[0], q[4]);
+                        if (m < 0.0 && m > -1e-13 * cell_mass)
+                            || (m > 0.0 && m < 1e-100 * cell_mass)
+                        {
+                            m = 0.0;
+                        }
+                        if m <= 0.0 || v <= 0.0 {
+                            v = v.max(0.0);
+                        }
+                        if problem.is_none() && (!(m >= 0.0) || !m.is_finite() || !q[5].is_finite())
+                        {
+                            problem = Some((
+                                c,
+                                k,
+                                format!("mass {m:e}, energy {:e} after advection", q[5]),
+                            ));
+                        }
+                        mass[k] = m;
+                        vol[k] = if m > 0.0 { v } else { 0.0 };
+                        for d in 0..3 {
+                            mom[k * 3 + d] = if m > 0.0 { q[1 + d] } else { 0.0 };
+                        }
+                        if thermal {
+                            en[k] = if m > 0.0 { q[5] } else { 0.0 };
+                        }
+                    }
                 }
-                // Round-off residues (negative or below 1e-100 of the cell's mass, where
-                // specific values would overflow) are dropped.
-                let cell_mass: f64 = new_mass[..nm].iter().map(|x| x.max(0.0)).sum();
-                let mut problem = None;
-                for k in 0..nm {
-                    let i = c * nm + k;
-                    let q = [
-                        new_mass[k],
-                        net(k, 1, mom_l[i * 3]),
-                        net(k, 2, mom_l[i * 3 + 1]),
-                        net(k, 3, mom_l[i * 3 + 2]),
-                        net(k, 4, vol_l[i]),
-                        net(k, 5, if thermal { en_l[i] } else { 0.0 }),
-                    ];
-                    let (mut m, mut v) = (q[0], q[4]);
-                    if (m < 0.0 && m > -1e-13 * cell_mass) || (m > 0.0 && m < 1e-100 * cell_mass) {
-                        m = 0.0;
-                    }
-                    if m <= 0.0 || v <= 0.0 {
-                        v = v.max(0.0);
-                    }
-                    if !(m >= 0.0) || !m.is_finite() || !q[5].is_finite() {
-                        problem =
-                            Some((k, format!("mass {m:e}, energy {:e} after advection", q[5])));
-                    }
-                    mass[k] = m;
-                    vol[k] = if m > 0.0 { v } else { 0.0 };
-                    for d in 0..3 {
-                        mom[k * 3 + d] = if m > 0.0 { q[1 + d] } else { 0.0 };
-                    }
-                    if thermal {
-                        en[k] = if m > 0.0 { q[5] } else { 0.0 };
-                    }
-                }
-                problem.map(|(k, what)| (c, k, what))
+                problem
             })
             .min_by_key(|x| x.0);
         if let Some((c, k, what)) = bad {
