@@ -726,6 +726,26 @@ impl IceSolver {
                     iters: &mut u32|
          -> Option<(usize, IceError)> {
             let v = l.volume(c);
+            // One Eulerian material, nothing else: its EOS at (m / V, e) is the cell's
+            // state (the same arithmetic as `equilibrate_cell`, which handles every failure).
+            if nmt == 1 && cav.is_none() && mass_all[c] > 0.0 {
+                let rho = mass_all[c] / v;
+                if let Ok(pp) = eos[0].partials(rho, espec[c]) {
+                    let c2 = pp.sound_speed_squared(rho);
+                    if c2 > 0.0 && c2.is_finite() {
+                        rho0[0] = rho;
+                        kappa[0] = 1.0 / (rho * c2);
+                        sound[0] = c2.sqrt();
+                        theta[0] = 1.0;
+                        *p_eq = pp.pressure;
+                        *void = 0.0;
+                        *iters = 0;
+                        *rho_mix = mass_all[c] / v;
+                        *sum_tk = kappa[0];
+                        return None;
+                    }
+                }
+            }
             let mut sol = [SolidInCell {
                 theta0: 0.0,
                 kappa: 0.0,
