@@ -1,7 +1,8 @@
 //! Cell-update rate of the explicit step measured in process CPU time (not wall time), so
 //! that a loaded machine does not distort it: `cargo run --release -p ice --example step_rate`.
-//! 64^3, 10 steps; arguments `[materials (1..=3, default 1)] [threads (default 1)]`: one
-//! thermal ideal gas, or three ideal gases (gamma 1.4, 1.67, 1.3) mixed in every cell.
+//! 10 steps; arguments `[materials (1..=3, default 1)] [threads (default 1)] [cells per axis
+//! (default 64)]`: one thermal ideal gas, or three ideal gases (gamma 1.4, 1.67, 1.3) mixed in
+//! every cell.
 
 use constitutive::{Closure, Eos, IdealGas};
 use grid::{Boundaries, BoundaryKind, Grid};
@@ -26,13 +27,13 @@ fn cpu_seconds() -> f64 {
 }
 
 fn main() {
-    let n = 64;
     let args: Vec<usize> = std::env::args()
         .skip(1)
         .filter_map(|a| a.parse().ok())
         .collect();
     let nm = args.first().copied().unwrap_or(1).clamp(1, 3);
     let threads = args.get(1).copied().unwrap_or(1).max(1);
+    let n = args.get(2).copied().unwrap_or(64).max(2);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -69,7 +70,7 @@ fn main() {
         }
         let (cpu, wall) = (cpu_seconds() - c0, w0.elapsed().as_secs_f64());
         let updates = (n * n * n * steps) as f64;
-        println!("explicit step 64^3, {nm} material(s), {threads} thread(s): {:.2} M cell-updates per CPU-second ({:.2} M per wall-second)", updates / cpu / 1e6, updates / wall / 1e6);
+        println!("explicit step {n}^3, {nm} material(s), {threads} thread(s): {:.2} M cell-updates per CPU-second ({:.2} M per wall-second)", updates / cpu / 1e6, updates / wall / 1e6);
         // Bytes moved: at least every byte of the state and work arrays read once and written
         // once per step (the face arrays are streamed, neighbours come from cache).
         let bytes = 2.0 * s.memory_per_cell();

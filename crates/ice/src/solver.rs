@@ -1352,6 +1352,7 @@ impl IceSolver {
         resize(&mut s.vol_l, n * nm);
         resize(&mut s.en_l, if thermal { n * nm } else { 0 });
         let st = &self.state;
+        let void = &s.void;
         let (mass_all, vel, theta, kappa, rho0, pf, vflux, dp, p_eq, solid_acc, solid_any) = (
             &s.mass_all,
             &s.vel,
@@ -1409,7 +1410,14 @@ impl IceSolver {
                             - l.face_area(a, ijk) * pf[a][fl] * vflux[a][fl]);
                 }
             }
-            let theta_sum: f64 = theta[base..base + nmt].iter().sum();
+            // The pressure force on the cell is shared by volume fraction. In a cavitated
+            // cell the void takes its share (and transmits no force): a trace of liquid
+            // left in a void must not receive the whole cell's force.
+            let theta_sum: f64 = if void[c] > 0.0 {
+                1.0
+            } else {
+                theta[base..base + nmt].iter().sum()
+            };
             let mut u = [[0.0f64; 3]; MAX_MATERIALS];
             for k in 0..nmt {
                 let i = base + k;

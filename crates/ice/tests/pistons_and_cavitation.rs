@@ -365,16 +365,17 @@ fn cavitation_opens_and_collapses() {
 #[test]
 #[ignore = "full size: cargo xtask verify"]
 fn verify_cavitation() {
-    let n = 400;
-    let (vmax, closed, pmin, finite) = pulled_apart(n, true, 1.6e-3);
-    println!(
-        "verify: ice cavitation cut-off N={n}: max void fraction {vmax:.3e}, void closed at {:.3} ms, min p {pmin:.1} Pa",
-        closed * 1e3
-    );
-    assert!(finite && pmin >= 2340.0 && vmax > 0.5 && closed > 0.4e-3 && closed < 0.9e-3);
-    let (amax, _, pmin, finite) = pulled_apart(n, false, 1.6e-3);
-    println!(
-        "verify: ice cavitation seed 1% air N={n}: max air fraction {amax:.3e}, min p {pmin:.3e} Pa"
-    );
-    assert!(finite && pmin >= 0.0);
+    for n in [400, 1600] {
+        let (vmax, closed, pmin, finite) = pulled_apart(n, true, 1.6e-3);
+        println!(
+            "verify: ice cavitation cut-off N={n}: max void fraction {vmax:.3e}, void closed at {:.3} ms, min p {pmin:.1} Pa",
+            closed * 1e3
+        );
+        assert!(finite && pmin >= 2340.0 && vmax > 0.5 && closed > 0.4e-3 && closed < 0.9e-3);
+        let (amax, _, pmin, finite) = pulled_apart(n, false, 1.6e-3);
+        println!(
+            "verify: ice cavitation seed 1% air N={n}: max air fraction {amax:.3e}, min p {pmin:.3e} Pa"
+        );
+        assert!(finite && pmin >= 0.0);
+    }
 }
