@@ -32,7 +32,12 @@ fn out_dir(name: &str) -> PathBuf {
 
 fn run(l: &scene::LoadedScene, dir: &Path) -> (i32, String, String) {
     let (mut out, mut err) = (Vec::new(), Vec::new());
-    let code = hydroram::run_loaded(l, dir, 0, &mut out, &mut err);
+    let code = hydroram::run_loaded(
+        l,
+        &hydroram::run_options(dir, 0, false, None),
+        &mut out,
+        &mut err,
+    );
     (
         code,
         String::from_utf8(out).unwrap(),

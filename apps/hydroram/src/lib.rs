@@ -10,7 +10,10 @@
 //! - `hydroram run SCENE [--out DIR]`: the same, then [`assembly::assemble`] builds the
 //!   simulation and [`run::run`] steps it to the end time writing fields, probes and
 //!   checkpoints. A scene that asks for something this build cannot simulate is refused
-//!   before anything runs, with every missing piece named.
+//!   before anything runs, with every missing piece named. `--stop-after-steps N` stops
+//!   early as an interrupted run would.
+//! - `hydroram resume SCENE [--out DIR]`: continues the run in `DIR` from its last checkpoint
+//!   ([`restart`]), with the same numbers as the uninterrupted run.
 //! - `hydroram` alone: `run` of the embedded default scene (the seed's wing-tank model) into
 //!   `out/`; while plates are not supported it prints the check, plan and why it cannot run,
 //!   and exits 0.
@@ -24,6 +27,7 @@
 pub mod assembly;
 pub mod mesh_check;
 pub mod plan;
+pub mod restart;
 pub mod run;
 
 use clap::{Parser, Subcommand};
@@ -83,6 +87,21 @@ pub enum Command {
         /// A progress line on stderr every N steps (0: none).
         #[arg(long, default_value_t = 100)]
         progress: usize,
+        /// Stop after N steps without a final checkpoint, as an interrupted run would
+        /// (`resume` continues from the last checkpoint).
+        #[arg(long, value_name = "N")]
+        stop_after_steps: Option<usize>,
+    },
+    /// Continue a run from the checkpoint in its output directory (the same scene).
+    Resume {
+        /// The scene file (RON) the run was started with.
+        scene: PathBuf,
+        /// The run's output directory (holds checkpoint.ckpt).
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// A progress line on stderr every N steps (0: none).
+        #[arg(long, default_value_t = 100)]
+        progress: usize,
     },
 }
 
@@ -134,7 +153,18 @@ pub fn execute(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             scene,
             out: dir,
             progress,
-        }) => run(scene, dir, *progress, out, err),
+            stop_after_steps,
+        }) => run(
+            scene,
+            &run_options(dir, *progress, false, *stop_after_steps),
+            out,
+            err,
+        ),
+        Some(Command::Resume {
+            scene,
+            out: dir,
+            progress,
+        }) => run(scene, &run_options(dir, *progress, true, None), out, err),
         None => embedded_default(out, err),
     }
 }
@@ -176,31 +206,41 @@ pub fn check(path: &Path, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
 }
 
 /// `hydroram run SCENE --out DIR`.
-pub fn run(
-    path: &Path,
-    out_dir: &Path,
-    progress: usize,
-    out: &mut dyn Write,
-    err: &mut dyn Write,
-) -> i32 {
+pub fn run(path: &Path, opts: &run::RunOptions, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     match load(path, err) {
         Some(l) => {
             print_warnings(&l, err);
             let _ = write!(out, "{}", report(&l));
-            run_loaded(&l, out_dir, progress, out, err)
+            run_loaded(&l, opts, out, err)
         }
         None => EXIT_INVALID_SCENE,
     }
 }
 
-/// Assembles and runs a loaded scene; prints the run header, progress and summary.
-pub fn run_loaded(
-    l: &LoadedScene,
+/// The options of `run` (and of `resume`, which continues from the checkpoint in `out_dir`).
+pub fn run_options(
     out_dir: &Path,
     progress: usize,
+    resume: bool,
+    stop_after_steps: Option<usize>,
+) -> run::RunOptions {
+    run::RunOptions {
+        out_dir: out_dir.to_path_buf(),
+        progress_every: progress,
+        resume,
+        stop_after_steps,
+    }
+}
+
+/// Assembles and runs a loaded scene (or resumes it, see [`run::RunOptions::resume`]); prints
+/// the run header, progress and summary.
+pub fn run_loaded(
+    l: &LoadedScene,
+    opts: &run::RunOptions,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> i32 {
+    let out_dir = opts.out_dir.as_path();
     let s = &l.scene;
     let (mut sim, notes) = match assembly::assemble(s) {
         Ok(x) => x,
@@ -224,11 +264,7 @@ pub fn run_loaded(
     if let Some(why) = &notes.energy_equation {
         let _ = writeln!(out, "  energy equation: on ({why})");
     }
-    let opts = run::RunOptions {
-        out_dir: out_dir.to_path_buf(),
-        progress_every: progress,
-    };
-    match run::run(s, &mut sim, &opts, err) {
+    match run::run(s, &mut sim, opts, err) {
         Ok(summary) => {
             let _ = write!(out, "{summary}");
             EXIT_OK
@@ -257,7 +293,12 @@ pub fn embedded_default(out: &mut dyn Write, err: &mut dyn Write) -> i32 {
         Ok(l) => {
             print_warnings(&l, err);
             let _ = write!(out, "{}", report(&l));
-            match run_loaded(&l, Path::new("out"), 100, out, err) {
+            match run_loaded(
+                &l,
+                &run_options(Path::new("out"), 100, false, None),
+                out,
+                err,
+            ) {
                 EXIT_NOT_SUPPORTED => {
                     let _ = writeln!(
                         out,

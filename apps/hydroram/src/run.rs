@@ -6,16 +6,20 @@
 //! - `DIR/fields_NNNN.vti` (cell fields: mixture density, velocity, pressure, each fluid's
 //!   volume fraction), with solids `DIR/fields_NNNN_points.vtp` (point positions, velocity,
 //!   mass, body index), and `DIR/fields.pvd` listing the cell files with their times;
-//! - `DIR/checkpoint.ckpt` at every checkpoint time ([`output::checkpoint::Checkpoint`]): the
-//!   state the simulation exposes (time, steps, the Eulerian conserved state). The coupling
-//!   crate offers no way to set a simulation's time, step count, conservation ledger or
-//!   time-step cap, so a checkpoint cannot be restored and there is no `resume` command.
+//! - `DIR/checkpoint.ckpt` at every checkpoint time, and after a step failed every retry
+//!   ([`crate::restart`]): the whole state, so that `hydroram resume` continues the run from
+//!   it and produces the same numbers as the uninterrupted run, bit for bit (an interrupted
+//!   run loses at most one checkpoint interval).
+//!
+//! A resumed run ([`RunOptions::resume`]) restores the checkpoint into the freshly assembled
+//! simulation, keeps the probe rows and field files up to the checkpoint's time (later ones,
+//! written before the interruption, are dropped or overwritten) and continues.
 //!
 //! A progress line goes to stderr every `progress_every` steps; the summary at the end gives
 //! steps, wall time, how often each stage limited the step, and the conservation totals.
 
+use crate::restart::{self, OutputProgress};
 use coupling::Simulation;
-use output::checkpoint::Checkpoint;
 use output::probes::ProbeWriter;
 use output::vtk::{self, Field, UniformGrid};
 use scene::{Interval, Probe, Scene};
@@ -30,6 +34,11 @@ pub struct RunOptions {
     pub out_dir: PathBuf,
     /// A progress line every this many steps (0: none).
     pub progress_every: usize,
+    /// Continue from `out_dir/checkpoint.ckpt` instead of starting at t = 0.
+    pub resume: bool,
+    /// Stop after this many steps (counted from t = 0) without writing anything more, as an
+    /// interrupted run would; `resume` then continues from the last checkpoint.
+    pub stop_after_steps: Option<usize>,
 }
 
 /// What a finished run did.
@@ -106,6 +115,15 @@ impl Schedule {
         self.each_step || self.every.is_some()
     }
 
+    /// A restart at `t`: the next output is the first one after `t`.
+    fn skip_to(&mut self, t: f64) {
+        if let Some(dt) = self.every {
+            while self.next <= t * (1.0 + 1e-9) {
+                self.next += dt;
+            }
+        }
+    }
+
     /// Whether output is due at `t`; advances past it.
     fn due(&mut self, t: f64) -> bool {
         if self.each_step {
@@ -151,6 +169,11 @@ fn probe_values(s: &Scene, sim: &Simulation) -> Vec<f64> {
         .collect()
 }
 
+/// The name of the `n`-th cell field file.
+fn field_file_name(n: usize) -> String {
+    format!("fields_{n:04}.vti")
+}
+
 fn write_fields(sim: &Simulation, dir: &Path, n: usize) -> Result<String, String> {
     let g = sim.grid();
     let grid = UniformGrid {
@@ -158,7 +181,7 @@ fn write_fields(sim: &Simulation, dir: &Path, n: usize) -> Result<String, String
         spacing: g.spacing(),
         cells: g.cells(),
     };
-    let name = format!("fields_{n:04}.vti");
+    let name = field_file_name(n);
     let mut owned: Vec<(String, usize, Vec<f64>)> = Vec::new();
     if let Some(ice) = &sim.ice {
         let nc = g.num_cells();
@@ -229,22 +252,6 @@ fn write_fields(sim: &Simulation, dir: &Path, n: usize) -> Result<String, String
     Ok(name)
 }
 
-fn write_checkpoint(sim: &Simulation, path: &Path) -> Result<(), String> {
-    let mut c = Checkpoint::default();
-    c.put_f64("time", &[sim.time()]);
-    c.put_u64("steps", &[sim.steps() as u64]);
-    if let Some(ice) = &sim.ice {
-        let st = &ice.state;
-        c.put_f64("ice.mass", &st.mass);
-        c.put_f64("ice.momentum", &st.momentum);
-        c.put_f64("ice.volume", &st.volume);
-        c.put_f64("ice.energy", &st.energy);
-        c.put_f64("ice.pressure", &st.pressure);
-        c.put_f64("ice.void_fraction", &st.void_fraction);
-    }
-    c.write(path).map_err(io)
-}
-
 /// Runs `sim` to the scene's end time, writing into `opts.out_dir`.
 ///
 /// # Errors
@@ -272,24 +279,65 @@ pub fn run(
                 .unwrap_or_else(|| p.default_name(i))
         })
         .collect();
-    let mut probes = if s.probes.is_empty() || !probes_at.active() {
-        None
-    } else {
-        Some(ProbeWriter::create(&dir.join("probes.csv"), &names).map_err(io)?)
-    };
-    let mut probe_rows = 0;
-    let mut fields: Vec<(f64, String)> = Vec::new();
     let ckpt_path = dir.join("checkpoint.ckpt");
-    let mut checkpoints = 0;
-    if let Some(w) = &mut probes {
-        w.record(0.0, &probe_values(s, sim)).map_err(io)?;
-        probe_rows += 1;
+    let probes_path = dir.join("probes.csv");
+    let want_probes = !s.probes.is_empty() && probes_at.active();
+    let (mut probes, mut probe_rows, mut fields, mut checkpoints);
+    if opts.resume {
+        let done = restart::restore(sim, &ckpt_path)?;
+        let t = sim.time();
+        // The schedules continue after the checkpoint's time.
+        for sch in [&mut probes_at, &mut fields_at, &mut ckpt_at] {
+            sch.skip_to(t);
+        }
+        probes = if want_probes {
+            Some(ProbeWriter::resume(&probes_path, &names, t).map_err(io)?)
+        } else {
+            None
+        };
+        probe_rows = done.probe_rows;
+        fields = done
+            .field_times
+            .iter()
+            .enumerate()
+            .map(|(n, &ft)| (ft, field_file_name(n)))
+            .collect::<Vec<_>>();
+        if fields_at.active() {
+            vtk::write_text(&dir.join("fields.pvd"), &vtk::collection(&fields)).map_err(io)?;
+        }
+        // The checkpoint being resumed from counts as written.
+        checkpoints = done.checkpoints + 1;
+        let _ = writeln!(
+            log,
+            "resuming from {} at t = {t:e} s, step {}",
+            ckpt_path.display(),
+            sim.steps()
+        );
+    } else {
+        probes = if want_probes {
+            Some(ProbeWriter::create(&probes_path, &names).map_err(io)?)
+        } else {
+            None
+        };
+        probe_rows = 0;
+        fields = Vec::new();
+        checkpoints = 0;
+        if let Some(w) = &mut probes {
+            w.record(0.0, &probe_values(s, sim)).map_err(io)?;
+            probe_rows += 1;
+        }
+        if fields_at.active() {
+            let f = write_fields(sim, dir, 0)?;
+            fields.push((0.0, f));
+            vtk::write_text(&dir.join("fields.pvd"), &vtk::collection(&fields)).map_err(io)?;
+        }
     }
-    if fields_at.active() {
-        let f = write_fields(sim, dir, 0)?;
-        fields.push((0.0, f));
-        vtk::write_text(&dir.join("fields.pvd"), &vtk::collection(&fields)).map_err(io)?;
-    }
+    let progress =
+        |probe_rows: usize, fields: &[(f64, String)], checkpoints: usize| OutputProgress {
+            probe_rows,
+            field_times: fields.iter().map(|(t, _)| *t).collect(),
+            checkpoints,
+        };
     let mut limited: BTreeMap<String, usize> = BTreeMap::new();
     let start = Instant::now();
     while sim.time() < end * (1.0 - 1e-12) {
@@ -299,9 +347,10 @@ pub fn run(
         let summary = match sim.step_towards(target) {
             Ok(st) => st.clone(),
             Err(e) => {
-                let saved = write_checkpoint(sim, &ckpt_path)
-                    .map(|()| format!("the last good state is in {}", ckpt_path.display()))
-                    .unwrap_or_else(|c| format!("and the checkpoint failed too: {c}"));
+                let saved =
+                    restart::write(sim, &progress(probe_rows, &fields, checkpoints), &ckpt_path)
+                        .map(|()| format!("the last good state is in {}", ckpt_path.display()))
+                        .unwrap_or_else(|c| format!("and the checkpoint failed too: {c}"));
                 return Err(format!("{e}; {saved}"));
             }
         };
@@ -330,8 +379,12 @@ pub fn run(
             vtk::write_text(&dir.join("fields.pvd"), &vtk::collection(&fields)).map_err(io)?;
         }
         if ckpt_at.due(t) {
-            write_checkpoint(sim, &ckpt_path)?;
+            restart::write(sim, &progress(probe_rows, &fields, checkpoints), &ckpt_path)?;
             checkpoints += 1;
+        }
+        if opts.stop_after_steps.is_some_and(|k| n >= k) {
+            let _ = writeln!(log, "stopped after step {n} (--stop-after-steps)");
+            break;
         }
     }
     Ok(RunSummary {

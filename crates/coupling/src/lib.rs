@@ -40,8 +40,8 @@ pub mod time_step_control;
 pub use conservation::{ConservationLedger, Totals};
 pub use error::CouplingError;
 pub use simulation::{
-    CheckpointReason, Numerics, PlateMaterial, Simulation, SimulationBuilder, SolidMaterial,
-    SolidToCells, StepSummary, solid_volume_fractions,
+    CheckpointReason, Numerics, PlateMaterial, RunCounters, Simulation, SimulationBuilder,
+    SolidMaterial, SolidToCells, StepSummary, solid_volume_fractions,
 };
 pub use solid_in_equilibration::SolidInEquilibration;
 pub use stage_plan::{PlannedStage, StagePlan, StepKind};

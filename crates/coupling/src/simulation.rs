@@ -346,6 +346,21 @@ pub struct Simulation {
 
 type Snapshot = (Option<IceSolver>, Vec<SolidMaterial>, Vec<PlateMaterial>);
 
+/// The loop's own state besides the materials: what a restart restores with
+/// [`Simulation::restore_counters`] after putting back the Eulerian state, the points and the
+/// ledger.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunCounters {
+    /// Simulated time (s).
+    pub time: f64,
+    /// Steps accepted.
+    pub steps: usize,
+    /// Failed attempts so far.
+    pub retries: usize,
+    /// The time-step cap left by the last retry (relaxed step by step), if any.
+    pub dt_cap: Option<f64>,
+}
+
 impl Simulation {
     /// The grid.
     pub fn grid(&self) -> &Grid {
@@ -385,6 +400,34 @@ impl Simulation {
     /// The conservation ledger.
     pub fn ledger(&self) -> &ConservationLedger {
         &self.ledger
+    }
+
+    /// The loop's counters, for a checkpoint.
+    pub fn counters(&self) -> RunCounters {
+        RunCounters {
+            time: self.time,
+            steps: self.steps,
+            retries: self.retries,
+            dt_cap: self.cap,
+        }
+    }
+
+    /// Restart: sets the loop's counters and the ledger of a checkpoint. Call it after the
+    /// Eulerian state (`ice.state`, `ice.boundary_impulse`) and the points have been put back
+    /// into a simulation assembled from the same scene; the next step then continues the run
+    /// as if it had not been interrupted (the same numbers, bit for bit).
+    pub fn restore_counters(&mut self, counters: RunCounters, ledger: ConservationLedger) {
+        self.time = counters.time;
+        self.steps = counters.steps;
+        self.retries = counters.retries;
+        self.cap = counters.dt_cap;
+        self.ledger = ledger;
+        self.boundary_impulse_recorded = self
+            .ice
+            .as_ref()
+            .map(|ice| ice.boundary_impulse)
+            .unwrap_or_default();
+        self.last = None;
     }
 
     /// The last accepted step.

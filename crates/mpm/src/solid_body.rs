@@ -927,4 +927,10 @@ impl<M: StressUpdate> SolidBody<M> {
     pub fn steps_taken(&self) -> usize {
         self.steps
     }
+
+    /// Restart: sets the step count (it fixes when the points are next sorted, so a restored
+    /// body continues with the same point order as the uninterrupted run).
+    pub fn set_steps_taken(&mut self, steps: usize) {
+        self.steps = steps;
+    }
 }
