@@ -162,6 +162,13 @@ fn bench(c: &mut Criterion) {
                     let mut body =
                         solid_body(SolidModel::j2(200e9, 0.3, 1e12, 1e9).unwrap(), rotation);
                     let dt = body.stable_time_step(0.3);
+                    report_cpu_rate(name, threads, body.points.len(), 5, || {
+                        pool.install(|| {
+                            for _ in 0..5 {
+                                body.step(dt, [0.0; 3]).unwrap();
+                            }
+                        })
+                    });
                     group.throughput(Throughput::Elements(body.points.len() as u64));
                     group.bench_function(name, |b| {
                         b.iter(|| pool.install(|| body.step(black_box(dt), [0.0; 3]).unwrap()))
@@ -170,6 +177,19 @@ fn bench(c: &mut Criterion) {
             }
             let mut plate = plate_body();
             let dt = 0.5 * plate.time_steps().limit();
+            report_cpu_rate(
+                "plate_262k_5layers_J2constitutive",
+                threads,
+                plate.points.len(),
+                5,
+                || {
+                    pool.install(|| {
+                        for _ in 0..5 {
+                            plate.step(dt, [0.0; 3]).unwrap();
+                        }
+                    })
+                },
+            );
             group.throughput(Throughput::Elements(plate.points.len() as u64));
             group.bench_function("plate_262k_5layers_J2constitutive", |b| {
                 b.iter(|| pool.install(|| plate.step(black_box(dt), [0.0; 3]).unwrap()))

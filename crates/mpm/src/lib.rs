@@ -16,7 +16,8 @@
 //!   Comput. Geotech. 97:54) and a minimum-mass rule for the USL velocity gradient at
 //!   vertices that a point has only just reached — [`solid_body::Dilatation`],
 //!   [`SolidSettings::small_mass_fraction`];
-//! - Dienes rotation of the stress: Dienes (1979) Acta Mech. 32:217;
+//! - Dienes rotation of the stress: Dienes (1979) Acta Mech. 32:217; Hughes & Winget
+//!   (1980) IJNME 15:1862 — over groups of points in [`incremental_kinematics`];
 //! - uniform GIMP shape functions: Bardenhagen & Kober (2004) CMES 5:477 —
 //!   [`shape_functions`];
 //! - plate points (METHOD sections 4 and 5b: layers at `z_l`, the normal, the rotation
@@ -45,6 +46,7 @@
 
 pub mod contact;
 pub mod error;
+pub mod incremental_kinematics;
 pub mod material_response;
 pub mod parallel_deposit;
 pub mod plate_body;

@@ -214,7 +214,6 @@ impl StressUpdate for IsotropicSolid {
                 + dev[3] * dev[3]
                 + dev[4] * dev[4]
                 + dev[5] * dev[5];
-            let q = (3.0 * j2).sqrt();
             let ddev = [d[0] - dm, d[1] - dm, d[2] - dm, d[3], d[4], d[5]];
             // the equivalent strain rate enters the Johnson-Cook flow stress only
             let rate = if matches!(self.hardening, Some(Hardening::JohnsonCook { .. })) {
@@ -223,7 +222,10 @@ impl StressUpdate for IsotropicSolid {
                 0.0
             };
             let (y, _) = self.flow_stress(h.plastic_strain, rate);
-            if q > y {
+            // elastic trial states (q^2 = 3 J2 <= y^2) need no square root
+            let q2 = 3.0 * j2;
+            if q2 > y * y {
+                let q = q2.sqrt();
                 // radial return with the hardening slope, Newton on the plastic increment
                 let g3 = 3.0 * self.shear;
                 let mut dl = 0.0;

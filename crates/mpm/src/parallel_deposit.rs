@@ -3,8 +3,8 @@
 //! The grid is cut into slabs of `SLAB_WIDTH` cells along one axis (chosen from the grid
 //! alone, never from the thread count). Every step the points are binned into the slab of
 //! their cell by a stable counting sort; each slab accumulates its points, in their storage
-//! order, into a private buffer holding its vertex layers plus one halo layer on each side
-//! (enough for GIMP's 3-vertex support); the buffers are then merged per vertex in
+//! order, into a private buffer holding its vertex layers plus a halo on each side (none
+//! for S1, one layer for GIMP's 3-vertex support); the buffers are then merged per vertex in
 //! increasing slab order. Every sum is therefore formed in the same order whatever the
 //! number of threads, and results are identical bit for bit with 1 or N threads.
 
@@ -26,6 +26,7 @@ pub trait Accumulator: Copy + Default + Send + Sync {
 #[derive(Debug, Clone)]
 pub struct SlabPartition {
     axis: usize,
+    halo: usize,
     nv: [usize; 3],
     n_slabs: usize,
     order: Vec<u32>,
@@ -34,8 +35,15 @@ pub struct SlabPartition {
 }
 
 impl SlabPartition {
-    /// The partition of a grid (no points binned yet).
+    /// The partition of a grid (no points binned yet) with one halo layer on each side of
+    /// a slab (enough for GIMP's 3-vertex support).
     pub fn new(lat: &Lattice) -> SlabPartition {
+        SlabPartition::with_halo(lat, 1)
+    }
+
+    /// The partition with `halo` vertex layers beyond a slab's own on each side: 0 suffices
+    /// for S1 (a point's vertices are those of its cell), 1 for GIMP.
+    pub fn with_halo(lat: &Lattice, halo: usize) -> SlabPartition {
         let axis = if lat.cells[2] >= 2 * SLAB_WIDTH {
             2
         } else if lat.cells[1] >= 2 * SLAB_WIDTH {
@@ -46,6 +54,7 @@ impl SlabPartition {
         let n_slabs = lat.cells[axis].div_ceil(SLAB_WIDTH).max(1);
         SlabPartition {
             axis,
+            halo,
             nv: lat.nv,
             n_slabs,
             order: Vec::new(),
@@ -59,10 +68,15 @@ impl SlabPartition {
         self.n_slabs
     }
 
+    /// Halo layers on each side of a slab.
+    pub fn halo(&self) -> usize {
+        self.halo
+    }
+
     /// Inclusive vertex-layer range of slab `s` along the slab axis (with halo).
     fn layers(&self, s: usize) -> (usize, usize) {
-        let lo = (s * SLAB_WIDTH).saturating_sub(1);
-        let hi = ((s + 1) * SLAB_WIDTH + 1).min(self.nv[self.axis] - 1);
+        let lo = (s * SLAB_WIDTH).saturating_sub(self.halo);
+        let hi = ((s + 1) * SLAB_WIDTH + self.halo).min(self.nv[self.axis] - 1);
         (lo, hi)
     }
 
@@ -108,7 +122,7 @@ impl SlabPartition {
             .zip(positions.par_iter())
             .for_each(|(s, x)| {
                 let r = (x[a] - lo) * inv;
-                let c = if r > 0.0 { r as usize } else { 0 };
+                let c = if r > 0.0 { r as u32 as usize } else { 0 };
                 *s = (c / SLAB_WIDTH).min(last) as u32;
             });
         let mut counts = vec![0usize; self.n_slabs + 1];
@@ -189,6 +203,79 @@ impl SlabPartition {
     }
 }
 
+/// A record of `NF` scalar fields for a vertex and its `+x` neighbour: `[f][0]` belongs to the
+/// vertex, `[f][1]` to the neighbour. A point adds to the two vertices of a row of its
+/// cell with packed arithmetic in one record.
+pub type PairRecord<const NF: usize> = [[f64; 2]; NF];
+
+impl SlabPartition {
+    /// As [`SlabPartition::deposit`] for `NF` scalar fields in [`PairRecord`]s: the kernel
+    /// adds a row's two vertices into the record of the first. The merge into `out`
+    /// (overwritten) forms each vertex's sum as, for each holding slab in increasing order,
+    /// its own part of its record plus the neighbour part of the record of the vertex
+    /// before it along x: a fixed order whatever the thread count.
+    pub fn deposit_pairs<const NF: usize, K>(
+        &self,
+        buffers: &mut Vec<Vec<PairRecord<NF>>>,
+        out: &mut [[f64; NF]],
+        kernel: K,
+    ) where
+        K: Fn(usize, &VertexMap, &mut [PairRecord<NF>]) + Sync,
+    {
+        buffers.resize_with(self.n_slabs, Vec::new);
+        buffers.par_iter_mut().enumerate().for_each(|(s, buf)| {
+            buf.clear();
+            buf.resize(self.buffer_len(s), [[0.0; 2]; NF]);
+            let map = self.map(s);
+            for &p in self.points(s) {
+                kernel(p as usize, &map, buf);
+            }
+        });
+        let nv = self.nv;
+        let axis = self.axis;
+        let holders: Vec<Vec<(usize, VertexMap)>> = (0..nv[axis])
+            .map(|a| {
+                (0..self.n_slabs)
+                    .filter(|&s| {
+                        let (lo, hi) = self.layers(s);
+                        lo <= a && a <= hi
+                    })
+                    .map(|s| (s, self.map(s)))
+                    .collect()
+            })
+            .collect();
+        let bufs: &Vec<Vec<PairRecord<NF>>> = buffers;
+        let plane = nv[0] * nv[1];
+        out.par_chunks_mut(plane)
+            .enumerate()
+            .for_each(|(k, plane_out)| {
+                for (j, row) in plane_out.chunks_mut(nv[0]).enumerate() {
+                    for slot in row.iter_mut() {
+                        *slot = [0.0; NF];
+                    }
+                    for (i, slot) in row.iter_mut().enumerate() {
+                        let a = [i, j, k][axis];
+                        for (s, map) in &holders[a] {
+                            let at = map.index(i, j, k);
+                            let here = &bufs[*s][at];
+                            for f in 0..NF {
+                                slot[f] += here[f][0];
+                            }
+                            // (along a slab axis x, the record before may lie in
+                            // another slab only)
+                            if i > 0 && (axis != 0 || i > self.layers(*s).0) {
+                                let before = &bufs[*s][at - 1];
+                                for f in 0..NF {
+                                    slot[f] += before[f][1];
+                                }
+                            }
+                        }
+                    }
+                }
+            });
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -235,6 +322,50 @@ mod tests {
         }
         for v in 0..serial.len() {
             assert!((serial[v] - out[v].0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn pair_records_merge_to_the_serial_sums_on_every_slab_axis() {
+        for cells in [[5, 6, 11], [20, 3, 2], [17, 1, 1]] {
+            let g = Grid::new([0.0; 3], [1.0; 3], cells).unwrap();
+            let lat = Lattice::new(&g);
+            let xs: Vec<Vec3> = (0..700)
+                .map(|p| {
+                    let t = p as f64 * 0.618_033_988_7;
+                    [t.fract(), (t * 1.7).fract(), (t * 2.3).fract()]
+                })
+                .collect();
+            let mut part = SlabPartition::with_halo(&lat, 0);
+            part.bin(&lat, &xs);
+            let mut bufs = Vec::new();
+            let mut out = vec![[0.0; 2]; lat.num_vertices()];
+            part.deposit_pairs::<2, _>(&mut bufs, &mut out, |p, map, buf| {
+                let (c, t) = crate::shape_functions::linear_frame(&lat, xs[p]).unwrap();
+                let rows = crate::shape_functions::linear_rows(&lat, t);
+                let base = map.index(c[0], c[1], c[2]);
+                for r in 0..4 {
+                    let rec = &mut buf[base + (r & 1) * map.stride[1] + (r >> 1) * map.stride[2]];
+                    for a in 0..2 {
+                        rec[0][a] += rows.w[r][a];
+                        rec[1][a] += p as f64 * rows.g[r][0][a];
+                    }
+                }
+            });
+            let mut serial = vec![[0.0; 2]; lat.num_vertices()];
+            for (p, x) in xs.iter().enumerate() {
+                crate::shape_functions::for_each_linear(&lat, *x, |v, w, gr| {
+                    serial[v][0] += w;
+                    serial[v][1] += p as f64 * gr[0];
+                });
+            }
+            for v in 0..serial.len() {
+                assert!((serial[v][0] - out[v][0]).abs() < 1e-12, "{cells:?} {v}");
+                assert!(
+                    (serial[v][1] - out[v][1]).abs() < 1e-9 * 700.0,
+                    "{cells:?} {v}"
+                );
+            }
         }
     }
 }

@@ -47,12 +47,15 @@ pub struct AxisFactors<const N: usize> {
 /// Trilinear factors along one axis; `None` if the coordinate is outside `[0, cells]`.
 #[inline]
 pub fn linear_axis(xi: f64, cells: usize, inv_h: f64) -> Option<AxisFactors<2>> {
-    if !(xi >= 0.0 && xi <= cells as f64) {
+    // (32-bit conversions: a grid has far fewer than 2^32 cells per axis, and they are
+    // single instructions on x86-64 where the 64-bit unsigned ones are not)
+    let n = cells as u32;
+    if !(xi >= 0.0 && xi <= f64::from(n)) {
         return None;
     }
     // xi >= 0 here: truncation is the floor (and avoids a libm call)
-    let c = (xi as usize).min(cells - 1);
-    let t = xi - c as f64;
+    let c = (xi as u32).min(n - 1);
+    let t = xi - f64::from(c);
     Some(AxisFactors {
         first: c as isize,
         w: [1.0 - t, t],
@@ -85,7 +88,8 @@ pub fn gimp_axis(xi: f64, cells: usize, inv_h: f64, l: f64) -> Option<AxisFactor
     if !(xi >= 0.0 && xi <= cells as f64) {
         return None;
     }
-    let nearest = xi.round() as isize;
+    // xi >= 0: rounding half up by truncation (f64::round is a libm call on baseline x86-64)
+    let nearest = (xi + 0.5) as u32 as isize;
     let first = nearest - 1;
     let mut w = [0.0; 3];
     let mut dw = [0.0; 3];
@@ -184,10 +188,11 @@ impl Lattice {
         let r = self.reduced(x);
         let mut c = [0usize; 3];
         for a in 0..3 {
-            if !(r[a] >= 0.0 && r[a] <= self.cells[a] as f64) {
+            let n = self.cells[a] as u32;
+            if !(r[a] >= 0.0 && r[a] <= f64::from(n)) {
                 return None;
             }
-            c[a] = (r[a] as usize).min(self.cells[a] - 1);
+            c[a] = (r[a] as u32).min(n - 1) as usize;
         }
         Some(c[0] + self.cells[0] * (c[1] + self.cells[1] * c[2]))
     }
@@ -198,10 +203,11 @@ impl Lattice {
         let r = self.reduced(x);
         let mut c = [0usize; 3];
         for a in 0..3 {
-            if !(r[a] >= 0.0 && r[a] <= self.cells[a] as f64) {
+            let n = self.cells[a] as u32;
+            if !(r[a] >= 0.0 && r[a] <= f64::from(n)) {
                 return None;
             }
-            c[a] = (r[a].round() as usize).min(self.cells[a]);
+            c[a] = ((r[a] + 0.5) as u32).min(n) as usize;
         }
         Some(self.vertex(c[0], c[1], c[2]))
     }
@@ -233,6 +239,69 @@ impl VertexMap {
         (self.offset + (i * self.stride[0] + j * self.stride[1] + k * self.stride[2]) as isize)
             as usize
     }
+}
+
+/// The trilinear frame of `x`: the cell's lowest vertex `(i, j, k)` and the offset `t` of `x`
+/// in the cell (fractions of the spacing, in `[0, 1]`), as [`linear_axis`] forms them;
+/// `None` outside the grid.
+#[inline(always)]
+pub fn linear_frame(lat: &Lattice, x: Vec3) -> Option<([usize; 3], Vec3)> {
+    let r = lat.reduced(x);
+    let mut c = [0usize; 3];
+    let mut t = [0.0; 3];
+    for a in 0..3 {
+        let n = lat.cells[a] as u32;
+        if !(r[a] >= 0.0 && r[a] <= f64::from(n)) {
+            return None;
+        }
+        let i = (r[a] as u32).min(n - 1);
+        c[a] = i as usize;
+        t[a] = r[a] - f64::from(i);
+    }
+    Some((c, t))
+}
+
+/// The S1 weights and gradients of the two vertices `(i, j, k)`, `(i + 1, j, k)` of each of
+/// the four vertex rows `(j + b, k + c)` of a point's cell (row `b + 2 c`), as pairs over
+/// `i`: `w`, and the three gradient components `g`. The same numbers as
+/// [`for_each_linear_mapped`] gives, arranged for packed arithmetic over a pair.
+#[derive(Debug, Clone, Copy)]
+pub struct LinearRows {
+    /// Weight pairs per row.
+    pub w: [[f64; 2]; 4],
+    /// Gradient pairs per row and component.
+    pub g: [[[f64; 2]; 3]; 4],
+}
+
+/// [`LinearRows`] of the offset `t` in a cell.
+#[inline(always)]
+pub fn linear_rows(lat: &Lattice, t: Vec3) -> LinearRows {
+    let wx = [1.0 - t[0], t[0]];
+    let wy = [1.0 - t[1], t[1]];
+    let wz = [1.0 - t[2], t[2]];
+    let ih = lat.inv_h;
+    let dwx = [-ih[0], ih[0]];
+    let dwy = [-ih[1], ih[1]];
+    let dwz = [-ih[2], ih[2]];
+    let mut rows = LinearRows {
+        w: [[0.0; 2]; 4],
+        g: [[[0.0; 2]; 3]; 4],
+    };
+    for c in 0..2 {
+        for b in 0..2 {
+            let wyz = wy[b] * wz[c];
+            let dyz = dwy[b] * wz[c];
+            let ydz = wy[b] * dwz[c];
+            let r = b + 2 * c;
+            for a in 0..2 {
+                rows.w[r][a] = wx[a] * wyz;
+                rows.g[r][0][a] = dwx[a] * wyz;
+                rows.g[r][1][a] = wx[a] * dyz;
+                rows.g[r][2][a] = wx[a] * ydz;
+            }
+        }
+    }
+    rows
 }
 
 /// Calls `f(vertex, weight, gradient)` for each of the 8 trilinear vertices of `x`, with

@@ -13,15 +13,16 @@ use grid::Grid;
 use rayon::prelude::*;
 
 use crate::error::MpmError;
+use crate::incremental_kinematics::{LANES, rotate_stresses};
 use crate::material_response::{PointHistory, StressUpdate};
-use crate::parallel_deposit::{Accumulator, SlabPartition};
+use crate::parallel_deposit::{Accumulator, PairRecord, SlabPartition};
 use crate::shape_functions::{
-    Lattice, ShapeFunction, VertexMap, VertexMassRule, for_each_gimp_mapped, for_each_linear_mapped,
+    Lattice, ShapeFunction, VertexMap, VertexMassRule, for_each_gimp_mapped,
+    for_each_linear_mapped, linear_frame, linear_rows,
 };
 use crate::solid_points::SolidPoints;
 use crate::tensor3::{
-    IDENTITY, Mat3, Sym3, Vec3, add_scaled, det, dot, mul, polar_rotation, sym, sym_contract,
-    sym_mul_vec, sym_rotate,
+    IDENTITY, Mat3, Sym3, Vec3, add_scaled, det, dot, mul, sym, sym_contract, sym_mul_vec,
 };
 use crate::vertex_boundary::VertexConstraints;
 use crate::vertex_fields::{VertexField, VertexSums};
@@ -155,6 +156,10 @@ pub struct SolidBody<M: StressUpdate> {
     velocity_gradient: Vec<Mat3>,
     cell_dilatation: Vec<[f64; 2]>,
     gather_vertex: Vec<GatherVertex>,
+    gather_pairs: Vec<[[f64; 2]; 9]>,
+    start_positions: Vec<Vec3>,
+    field_buffers: Vec<Vec<PairRecord<8>>>,
+    field_out: Vec<[f64; 8]>,
     steps: usize,
 }
 
@@ -194,41 +199,74 @@ impl Shape {
     }
 }
 
-/// The stress update of one point from its velocity gradient `l` over `dt`: constitutive
-/// trial stress, frame rotation, deformation gradient, volume, and stress power.
+/// The stress update of a group of at most [`LANES`] points from their velocity gradients
+/// `ls`: the constitutive update point by point, the frame rotation over the group
+/// ([`rotate_stresses`]), then the deformation gradient, volume and stress power point by
+/// point (a point's result does not depend on the others of its group). On a constitutive
+/// error, the index in the group and the error.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn update_point_stress<M: StressUpdate>(
+fn update_group_stress<M: StressUpdate>(
     model: &M,
     rotation: FrameRotation,
     dt: f64,
-    l: &Mat3,
-    stress: &mut Sym3,
-    history: &mut PointHistory,
-    f: &mut Mat3,
-    volume: &mut f64,
-    energy: &mut f64,
-) -> Result<(), constitutive::SolidError> {
-    let d = sym(l);
-    let old = *stress;
-    model.update(stress, history, &d, dt)?;
-    let inc = add_scaled(&IDENTITY, dt, l);
-    match rotation {
-        FrameRotation::Dienes => {
-            let r = polar_rotation(&inc);
-            *stress = sym_rotate(&r, stress);
-        }
-        FrameRotation::HughesWinget => {
-            let r = hughes_winget(l, dt);
-            *stress = sym_rotate(&r, stress);
-        }
-        FrameRotation::None => {}
+    ls: &[Mat3],
+    ss: &mut [Sym3],
+    hs: &mut [PointHistory],
+    fs: &mut [Mat3],
+    vs: &mut [f64],
+    es: &mut [f64],
+) -> Result<(), (usize, constitutive::SolidError)> {
+    let mut old = [[0.0; 6]; LANES];
+    for (q, l) in ls.iter().enumerate() {
+        old[q] = ss[q];
+        model
+            .update(&mut ss[q], &mut hs[q], &sym(l), dt)
+            .map_err(|e| (q, e))?;
     }
-    *f = mul(&inc, f);
-    let v_old = *volume;
-    *volume = v_old * det(&inc);
-    let mid: Sym3 = std::array::from_fn(|c| 0.5 * (old[c] + stress[c]));
-    *energy += 0.5 * (v_old + *volume) * sym_contract(&mid, &d) * dt;
+    rotate_stresses(rotation, dt, ls, ss);
+    for (q, l) in ls.iter().enumerate() {
+        let inc = add_scaled(&IDENTITY, dt, l);
+        fs[q] = mul(&inc, &fs[q]);
+        let v_old = vs[q];
+        vs[q] = v_old * det(&inc);
+        let mid: Sym3 = std::array::from_fn(|c| 0.5 * (old[q][c] + ss[q][c]));
+        es[q] += 0.5 * (v_old + vs[q]) * sym_contract(&mid, &sym(l)) * dt;
+    }
+    Ok(())
+}
+
+/// [`update_group_stress`] over a chunk of points, group by group; on an error, the index
+/// in the chunk.
+#[allow(clippy::too_many_arguments)]
+fn update_chunk_stress<M: StressUpdate>(
+    model: &M,
+    rotation: FrameRotation,
+    dt: f64,
+    ls: &[Mat3],
+    ss: &mut [Sym3],
+    hs: &mut [PointHistory],
+    fs: &mut [Mat3],
+    vs: &mut [f64],
+    es: &mut [f64],
+) -> Result<(), (usize, constitutive::SolidError)> {
+    let mut g0 = 0;
+    while g0 < ls.len() {
+        let g1 = (g0 + LANES).min(ls.len());
+        update_group_stress(
+            model,
+            rotation,
+            dt,
+            &ls[g0..g1],
+            &mut ss[g0..g1],
+            &mut hs[g0..g1],
+            &mut fs[g0..g1],
+            &mut vs[g0..g1],
+            &mut es[g0..g1],
+        )
+        .map_err(|(q, e)| (g0 + q, e))?;
+        g0 = g1;
+    }
     Ok(())
 }
 
@@ -303,6 +341,77 @@ pub(crate) fn hughes_winget(l: &Mat3, dt: f64) -> Mat3 {
         ],
     ];
     mul(&inv, &b)
+}
+
+/// The vertex-to-point update of every point: `stencil(x)` gives the PIC velocity
+/// `sum S u^L`, the FLIP increment `sum S (u^L - u)` and the velocity gradient at `x` (or
+/// `None` outside the grid); then the FLIP/PIC velocity, the position and (with
+/// `with_stress`) the stress update, in groups of [`LANES`] points. The first fault in point
+/// order, if any.
+fn gather_points<M, G>(
+    pts: &mut SolidPoints,
+    model: &M,
+    settings: &SolidSettings,
+    dt: f64,
+    with_stress: bool,
+    stencil: G,
+) -> Option<(usize, PointFault)>
+where
+    M: StressUpdate,
+    G: Fn(Vec3) -> Option<(Vec3, Vec3, Mat3)> + Sync,
+{
+    let alpha = settings.flip_fraction;
+    let rotation = settings.rotation;
+    (
+        pts.position.par_chunks_mut(CHUNK),
+        pts.velocity.par_chunks_mut(CHUNK),
+        pts.stress.par_chunks_mut(CHUNK),
+        pts.history.par_chunks_mut(CHUNK),
+        pts.deformation_gradient.par_chunks_mut(CHUNK),
+        pts.volume.par_chunks_mut(CHUNK),
+        pts.internal_energy.par_chunks_mut(CHUNK),
+    )
+        .into_par_iter()
+        .enumerate()
+        .filter_map(|(c, (xs, us, ss, hs, fs, vs, es))| {
+            let mut g0 = 0;
+            while g0 < xs.len() {
+                let g1 = (g0 + LANES).min(xs.len());
+                let mut ls = [[[0.0; 3]; 3]; LANES];
+                for q in g0..g1 {
+                    let Some((vpic, dv, l)) = stencil(xs[q]) else {
+                        return Some((c * CHUNK + q, PointFault::Outside));
+                    };
+                    ls[q - g0] = l;
+                    let u = us[q];
+                    for a in 0..3 {
+                        us[q][a] = alpha * (u[a] + dv[a]) + (1.0 - alpha) * vpic[a];
+                        xs[q][a] += dt * vpic[a];
+                    }
+                    if !(us[q][0].is_finite() && us[q][1].is_finite() && us[q][2].is_finite()) {
+                        return Some((c * CHUNK + q, PointFault::NonFinite));
+                    }
+                }
+                if with_stress
+                    && let Err((q, e)) = update_group_stress(
+                        model,
+                        rotation,
+                        dt,
+                        &ls[..g1 - g0],
+                        &mut ss[g0..g1],
+                        &mut hs[g0..g1],
+                        &mut fs[g0..g1],
+                        &mut vs[g0..g1],
+                        &mut es[g0..g1],
+                    )
+                {
+                    return Some((c * CHUNK + g0 + q, PointFault::Model(e)));
+                }
+                g0 = g1;
+            }
+            None
+        })
+        .min_by_key(|(p, _)| *p)
 }
 
 impl<M: StressUpdate> SolidBody<M> {
@@ -382,6 +491,10 @@ impl<M: StressUpdate> SolidBody<M> {
             velocity_gradient: Vec::new(),
             cell_dilatation: Vec::new(),
             gather_vertex: Vec::new(),
+            gather_pairs: Vec::new(),
+            start_positions: Vec::new(),
+            field_buffers: Vec::new(),
+            field_out: Vec::new(),
             steps: 0,
         })
     }
@@ -443,6 +556,13 @@ impl<M: StressUpdate> SolidBody<M> {
         {
             self.points.sort_by_cell(&self.lat);
         }
+        let halo = match self.settings.shape {
+            ShapeFunction::Linear => 0,
+            ShapeFunction::Gimp => 1,
+        };
+        if self.partition.halo() != halo {
+            self.partition = SlabPartition::with_halo(&self.lat, halo);
+        }
         self.partition.bin(&self.lat, &self.points.position);
         let with_force = self.settings.order != UpdateOrder::Usf;
         self.deposit(with_force, pressure);
@@ -458,9 +578,13 @@ impl<M: StressUpdate> SolidBody<M> {
     }
 
     fn deposit(&mut self, with_force: bool, pressure: Option<&[f64]>) {
+        let nearest = self.settings.mass_rule == VertexMassRule::NearestVertex;
+        if self.settings.shape == ShapeFunction::Linear && !nearest {
+            self.deposit_linear(with_force, pressure);
+            return;
+        }
         let lat = self.lat;
         let shape = self.shape();
-        let nearest = self.settings.mass_rule == VertexMassRule::NearestVertex;
         let pts = &self.points;
         self.partition
             .deposit(&mut self.buffers, &mut self.field.sums, |p, map, buf| {
@@ -499,7 +623,7 @@ impl<M: StressUpdate> SolidBody<M> {
                     let mut first = [0usize; 3];
                     let mut f = [[0.0; 2]; 3];
                     for a in 0..3 {
-                        let c = (r[a].max(0.0).floor() as usize).min(lat.cells[a] - 1);
+                        let c = (r[a].max(0.0) as u32 as usize).min(lat.cells[a] - 1);
                         let t = r[a] - c as f64;
                         first[a] = c;
                         f[a] = if lat.cells[a] == 1 {
@@ -522,6 +646,73 @@ impl<M: StressUpdate> SolidBody<M> {
                         }
                     }
                 }
+            });
+    }
+
+    /// [`Self::deposit`] for S1 with the consistent mass: the eight sums of a vertex row's
+    /// two vertices at once, in one [`PairRecord`] (the same terms as the general kernel).
+    fn deposit_linear(&mut self, with_force: bool, pressure: Option<&[f64]>) {
+        let lat = self.lat;
+        let pts = &self.points;
+        self.field_out.resize(self.field.len(), [0.0; 8]);
+        self.partition.deposit_pairs(
+            &mut self.field_buffers,
+            &mut self.field_out,
+            |p, map, buf| {
+                let Some((c, t)) = linear_frame(&lat, pts.position[p]) else {
+                    return;
+                };
+                let m = pts.mass[p];
+                let vol = pts.volume[p];
+                let u = pts.velocity[p];
+                let mut s = pts.stress[p];
+                if let Some(pr) = pressure {
+                    s[0] += pr[p];
+                    s[1] += pr[p];
+                    s[2] += pr[p];
+                }
+                // -V sigma, once per point, by rows of the symmetric matrix
+                let vs: Sym3 = std::array::from_fn(|c| -vol * s[c]);
+                let vs_rows = [
+                    [vs[0], vs[5], vs[4]],
+                    [vs[5], vs[1], vs[3]],
+                    [vs[4], vs[3], vs[2]],
+                ];
+                let values = [m, vol, m * u[0], m * u[1], m * u[2]];
+                let rows = linear_rows(&lat, t);
+                let base = map.index(c[0], c[1], c[2]);
+                let (sy, sz) = (map.stride[1], map.stride[2]);
+                for r in 0..4 {
+                    let rec = &mut buf[base + (r & 1) * sy + (r >> 1) * sz];
+                    let w = rows.w[r];
+                    for (f, value) in values.iter().enumerate() {
+                        rec[f][0] += value * w[0];
+                        rec[f][1] += value * w[1];
+                    }
+                    if with_force {
+                        let g = rows.g[r];
+                        for (i, row) in vs_rows.iter().enumerate() {
+                            for a in 0..2 {
+                                rec[5 + i][a] +=
+                                    row[0] * g[0][a] + row[1] * g[1][a] + row[2] * g[2][a];
+                            }
+                        }
+                    }
+                }
+            },
+        );
+        self.field
+            .sums
+            .par_iter_mut()
+            .zip(self.field_out.par_iter())
+            .for_each(|(s, f)| {
+                *s = VertexSums {
+                    mass: f[0],
+                    nearest_mass: 0.0,
+                    volume: f[1],
+                    momentum: [f[2], f[3], f[4]],
+                    internal_force: [f[5], f[6], f[7]],
+                };
             });
     }
 
@@ -629,12 +820,18 @@ impl<M: StressUpdate> SolidBody<M> {
     pub fn interpolate_to_points(&mut self, dt: f64) -> Result<(), MpmError> {
         let averaged = self.settings.dilatation == Dilatation::CellAverage;
         let fused = self.settings.order == UpdateOrder::Usl && !averaged;
-        self.gather(dt, fused)?;
-        if self.settings.order == UpdateOrder::Usl && averaged {
-            self.update_stress_from_vertex_velocity(dt, true)?;
+        let later_stress = self.settings.order == UpdateOrder::Musl
+            || (self.settings.order == UpdateOrder::Usl && averaged);
+        if later_stress {
+            // the stress update after the gather evaluates the shape functions where the
+            // projection did: at the start-of-step positions
+            self.start_positions.clone_from(&self.points.position);
         }
+        self.gather(dt, fused)?;
         if self.settings.order == UpdateOrder::Musl {
             self.reproject_velocity();
+        }
+        if later_stress {
             self.update_stress_from_vertex_velocity(dt, true)?;
         }
         self.steps += 1;
@@ -655,50 +852,107 @@ impl<M: StressUpdate> SolidBody<M> {
         let lat = self.lat;
         let shape = self.shape();
         let gmap = VertexMap::global(&lat);
-        let alpha = self.settings.flip_fraction;
-        let rotation = self.settings.rotation;
         let n = self.points.len().max(1) as f64;
         let min_mass = self.settings.small_mass_fraction * self.points.total_mass() / n;
-        self.gather_vertex
-            .resize(self.field.len(), GatherVertex::default());
-        // (an empty vertex has zero velocity in both fields: no flag needed)
-        self.gather_vertex
-            .par_iter_mut()
-            .zip(self.field.sums.par_iter())
-            .zip(
-                self.field
-                    .velocity
-                    .par_iter()
-                    .zip(self.field.velocity_new.par_iter()),
+        let field = &self.field;
+        // what a point reads at a vertex: the end-of-step velocity, its change over the step,
+        // and the velocity that enters the velocity gradient (the start-of-step one at
+        // small-mass vertices; an empty vertex has zero velocity in both fields)
+        let record = |v: usize| {
+            let (s, vo, vn) = (&field.sums[v], field.velocity[v], field.velocity_new[v]);
+            let small = with_stress && s.mass > 0.0 && s.mass < min_mass;
+            GatherVertex {
+                velocity: vn,
+                change: [vn[0] - vo[0], vn[1] - vo[1], vn[2] - vo[2]],
+                gradient_velocity: if small { vo } else { vn },
+            }
+        };
+        let bad = if shape.kind == ShapeFunction::Linear {
+            // for each vertex, the nine components of it and of its +x neighbour side by
+            // side: a point reads one record per vertex row, as pairs
+            let nv = field.len();
+            let nx = lat.nv[0];
+            self.gather_pairs.resize(nv, [[0.0; 2]; 9]);
+            self.gather_pairs
+                .par_chunks_mut(nx)
+                .enumerate()
+                .for_each(|(row, out)| {
+                    let first = row * nx;
+                    let mut next = record(first);
+                    for (i, o) in out.iter_mut().enumerate() {
+                        let here = next;
+                        next = if i + 1 < nx {
+                            record(first + i + 1)
+                        } else {
+                            GatherVertex::default()
+                        };
+                        for c in 0..3 {
+                            o[c] = [here.velocity[c], next.velocity[c]];
+                            o[3 + c] = [here.change[c], next.change[c]];
+                            o[6 + c] = [here.gradient_velocity[c], next.gradient_velocity[c]];
+                        }
+                    }
+                });
+            let pairs = &self.gather_pairs;
+            let sy = lat.nv[0];
+            let sz = lat.nv[0] * lat.nv[1];
+            gather_points(
+                &mut self.points,
+                &self.model,
+                &self.settings,
+                dt,
+                with_stress,
+                |x| {
+                    let (c, t) = linear_frame(&lat, x)?;
+                    let rows = linear_rows(&lat, t);
+                    let base = lat.vertex(c[0], c[1], c[2]);
+                    // pair sums over the two vertices of a row, added at the end
+                    let mut acc = [[0.0; 2]; 15];
+                    for r in 0..4 {
+                        let rec = &pairs[base + (r & 1) * sy + (r >> 1) * sz];
+                        let w = rows.w[r];
+                        for f in 0..6 {
+                            acc[f][0] += w[0] * rec[f][0];
+                            acc[f][1] += w[1] * rec[f][1];
+                        }
+                        if with_stress {
+                            let g = rows.g[r];
+                            for comp in 0..3 {
+                                let v = rec[6 + comp];
+                                for d in 0..3 {
+                                    acc[6 + 3 * comp + d][0] += g[d][0] * v[0];
+                                    acc[6 + 3 * comp + d][1] += g[d][1] * v[1];
+                                }
+                            }
+                        }
+                    }
+                    let vpic = std::array::from_fn(|a| acc[a][0] + acc[a][1]);
+                    let dv = std::array::from_fn(|a| acc[3 + a][0] + acc[3 + a][1]);
+                    let l = std::array::from_fn(|a| {
+                        std::array::from_fn(|d| acc[6 + 3 * a + d][0] + acc[6 + 3 * a + d][1])
+                    });
+                    Some((vpic, dv, l))
+                },
             )
-            .for_each(|((g, s), (vo, vn))| {
-                let small = with_stress && s.mass > 0.0 && s.mass < min_mass;
-                *g = GatherVertex {
-                    velocity: *vn,
-                    change: [vn[0] - vo[0], vn[1] - vo[1], vn[2] - vo[2]],
-                    gradient_velocity: if small { *vo } else { *vn },
-                };
-            });
-        let gv = &self.gather_vertex;
-        let model = &self.model;
-        let pts = &mut self.points;
-        let bad = (
-            pts.position.par_chunks_mut(CHUNK),
-            pts.velocity.par_chunks_mut(CHUNK),
-            pts.stress.par_chunks_mut(CHUNK),
-            pts.history.par_chunks_mut(CHUNK),
-            pts.deformation_gradient.par_chunks_mut(CHUNK),
-            pts.volume.par_chunks_mut(CHUNK),
-            pts.internal_energy.par_chunks_mut(CHUNK),
-        )
-            .into_par_iter()
-            .enumerate()
-            .filter_map(|(c, (xs, us, ss, hs, fs, vs, es))| {
-                for q in 0..xs.len() {
+        } else {
+            self.gather_vertex
+                .resize(self.field.len(), GatherVertex::default());
+            self.gather_vertex
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(v, g)| *g = record(v));
+            let gv = &self.gather_vertex;
+            gather_points(
+                &mut self.points,
+                &self.model,
+                &self.settings,
+                dt,
+                with_stress,
+                |x| {
                     let mut vpic = [0.0; 3];
                     let mut dv = [0.0; 3];
                     let mut l = [[0.0; 3]; 3];
-                    let inside = shape.visit(&lat, &gmap, xs[q], |v, w, g| {
+                    let inside = shape.visit(&lat, &gmap, x, |v, w, g| {
                         let r = &gv[v];
                         let vn = r.velocity;
                         for a in 0..3 {
@@ -714,73 +968,47 @@ impl<M: StressUpdate> SolidBody<M> {
                             }
                         }
                     });
-                    if !inside {
-                        return Some((c * CHUNK + q, PointFault::Outside));
-                    }
-                    let u = us[q];
-                    for a in 0..3 {
-                        us[q][a] = alpha * (u[a] + dv[a]) + (1.0 - alpha) * vpic[a];
-                        xs[q][a] += dt * vpic[a];
-                    }
-                    if !(us[q][0].is_finite() && us[q][1].is_finite() && us[q][2].is_finite()) {
-                        return Some((c * CHUNK + q, PointFault::NonFinite));
-                    }
-                    if with_stress
-                        && let Err(e) = update_point_stress(
-                            model, rotation, dt, &l, &mut ss[q], &mut hs[q], &mut fs[q],
-                            &mut vs[q], &mut es[q],
-                        )
-                    {
-                        return Some((c * CHUNK + q, PointFault::Model(e)));
-                    }
-                }
-                None
-            })
-            .min_by_key(|(p, _)| *p);
+                    inside.then_some((vpic, dv, l))
+                },
+            )
+        };
         match bad {
             None => Ok(()),
             Some((p, fault)) => Err(fault_error(&self.points, p, fault)),
         }
     }
 
-    /// MUSL: `u^L_v = sum m_p u_p S / m_v` from the updated point velocities.
+    /// MUSL (Sulsky, Chen & Schreyer 1994): `u^L_v = sum m_p u_p S_pv / m_v` from the
+    /// updated point velocities, with the step's shape functions (at the start-of-step
+    /// positions, binned by the projection) and the step's vertex mass `m_v`; then the
+    /// boundary conditions.
     fn reproject_velocity(&mut self) {
-        self.partition.bin(&self.lat, &self.points.position);
         let lat = self.lat;
         let shape = self.shape();
         let pts = &self.points;
+        let xs = &self.start_positions;
         self.partition.deposit(
             &mut self.vector_buffers,
             &mut self.vector_out,
             |p, map, buf| {
                 let m = pts.mass[p];
                 let u = pts.velocity[p];
-                shape.visit(&lat, map, pts.position[p], |v, w, _| {
+                shape.visit(&lat, map, xs[p], |v, w, _| {
                     for a in 0..3 {
                         buf[v].0[a] += m * w * u[a];
                     }
                 });
             },
         );
-        // the mass at the moved positions
-        let mass: Vec<f64> = {
-            let mut tmp = std::mem::take(&mut self.buffers);
-            let mut out = vec![VertexSums::default(); self.field.len()];
-            self.partition.deposit(&mut tmp, &mut out, |p, map, buf| {
-                let m = pts.mass[p];
-                shape.visit(&lat, map, pts.position[p], |v, w, _| buf[v].mass += m * w);
-            });
-            self.buffers = tmp;
-            out.iter().map(|s| s.mass).collect()
-        };
-        for ((vn, p), m) in self
+        for ((vn, p), s) in self
             .field
             .velocity_new
             .iter_mut()
             .zip(&self.vector_out)
-            .zip(&mass)
+            .zip(&self.field.sums)
         {
-            *vn = if *m > 0.0 {
+            let m = s.mass;
+            *vn = if m > 0.0 {
                 [p.0[0] / m, p.0[1] / m, p.0[2] / m]
             } else {
                 [0.0; 3]
@@ -811,8 +1039,14 @@ impl<M: StressUpdate> SolidBody<M> {
         };
         let model = &self.model;
         let pts = &mut self.points;
+        // (after the gather: the start-of-step positions)
+        let positions = if use_new {
+            &self.start_positions
+        } else {
+            &pts.position
+        };
         let bad = (
-            pts.position.par_chunks(CHUNK),
+            positions.par_chunks(CHUNK),
             pts.stress.par_chunks_mut(CHUNK),
             pts.history.par_chunks_mut(CHUNK),
             pts.deformation_gradient.par_chunks_mut(CHUNK),
@@ -822,16 +1056,13 @@ impl<M: StressUpdate> SolidBody<M> {
             .into_par_iter()
             .enumerate()
             .filter_map(|(c, (xs, ss, hs, fs, vs, es))| {
-                for q in 0..xs.len() {
-                    let l = velocity_gradient_at(&lat, &gmap, shape, vel, None, xs[q]);
-                    if let Err(e) = update_point_stress(
-                        model, rotation, dt, &l, &mut ss[q], &mut hs[q], &mut fs[q], &mut vs[q],
-                        &mut es[q],
-                    ) {
-                        return Some((c * CHUNK + q, PointFault::Model(e)));
-                    }
-                }
-                None
+                let ls: Vec<Mat3> = xs
+                    .iter()
+                    .map(|x| velocity_gradient_at(&lat, &gmap, shape, vel, None, *x))
+                    .collect();
+                update_chunk_stress(model, rotation, dt, &ls, ss, hs, fs, vs, es)
+                    .err()
+                    .map(|(q, e)| (c * CHUNK + q, PointFault::Model(e)))
             })
             .min_by_key(|(p, _)| *p);
         match bad {
@@ -861,7 +1092,11 @@ impl<M: StressUpdate> SolidBody<M> {
             &self.field.velocity[..],
         ));
         self.velocity_gradient.resize(np, [[0.0; 3]; 3]);
-        let positions = &self.points.position;
+        let positions = if use_new {
+            &self.start_positions
+        } else {
+            &self.points.position
+        };
         self.velocity_gradient
             .par_chunks_mut(CHUNK)
             .zip(positions.par_chunks(CHUNK))
@@ -906,15 +1141,9 @@ impl<M: StressUpdate> SolidBody<M> {
             .into_par_iter()
             .enumerate()
             .filter_map(|(c, (ls, ss, hs, fs, vs, es))| {
-                for q in 0..ls.len() {
-                    if let Err(e) = update_point_stress(
-                        model, rotation, dt, &ls[q], &mut ss[q], &mut hs[q], &mut fs[q],
-                        &mut vs[q], &mut es[q],
-                    ) {
-                        return Some((c * CHUNK + q, PointFault::Model(e)));
-                    }
-                }
-                None
+                update_chunk_stress(model, rotation, dt, ls, ss, hs, fs, vs, es)
+                    .err()
+                    .map(|(q, e)| (c * CHUNK + q, PointFault::Model(e)))
             })
             .min_by_key(|(p, _)| *p);
         match bad {

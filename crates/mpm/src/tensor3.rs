@@ -144,10 +144,10 @@ pub fn sym_mul_vec(s: &Sym3, v: Vec3) -> Vec3 {
 /// `r s r^T` for a symmetric `s` (the rotation of a stress to a new frame).
 #[inline]
 pub fn sym_rotate(r: &Mat3, s: &Sym3) -> Sym3 {
-    let full = sym_to_mat(s);
-    let rs = mul(r, &full);
-    let rsrt = mul(&rs, &transpose(r));
-    sym(&rsrt)
+    let t = mul(r, &sym_to_mat(s));
+    // only the six independent entries of t r^T
+    let e = |i: usize, j: usize| t[i][0] * r[j][0] + t[i][1] * r[j][1] + t[i][2] * r[j][2];
+    [e(0, 0), e(1, 1), e(2, 2), e(1, 2), e(0, 2), e(0, 1)]
 }
 
 /// The in-surface projector `I_s = I - n (x) n` of a unit normal `n`.

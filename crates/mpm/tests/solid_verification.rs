@@ -155,15 +155,40 @@ fn bar_axial_vibration_period_within_one_percent_and_energy_drifts() {
 }
 
 #[test]
+fn musl_bar_is_stable_and_within_one_percent_at_every_resolution() {
+    for cells in [25, 50, 100] {
+        let r = bar(cells, 1.0, UpdateOrder::Musl, 10.0);
+        println!(
+            "verify: bar L=25 N={cells} FLIP Musl period = {:.5} (exact 10), energy drift over 10 periods = {:.3e}",
+            r.period, r.energy_drift
+        );
+        assert!(
+            (r.period - 10.0).abs() < 0.1,
+            "N={cells}: period {}",
+            r.period
+        );
+        assert!(
+            r.energy_drift.abs() < 0.05,
+            "N={cells}: drift {}",
+            r.energy_drift
+        );
+    }
+}
+
+#[test]
 #[ignore = "full size: cargo xtask verify"]
 fn verify_bar_axial_vibration() {
     // From N = 50 on, the free end's last point crosses the vertex plane x = L while it
     // vibrates, and a vertex with almost no mass appears. USL takes that vertex's projected
     // velocity in the velocity gradient (`SolidSettings::small_mass_fraction`, default 1 %
     // of the mean point mass) and is stable: FLIP drift -7 % (N = 50) and -18 % (N = 100)
-    // over 10 periods, without the rule +3500 % and +100 %. MUSL and USF (no such rule)
-    // gain energy at N = 100 (MUSL unstable after ~5 periods). Asserted: the period for
-    // USL at every N, for USF and MUSL up to N = 50; USL FLIP loses, never gains, energy.
+    // over 10 periods, without the rule +3500 % and +100 %. MUSL re-projects the updated
+    // point momenta with the step's shape functions and vertex masses (Sulsky, Chen &
+    // Schreyer 1994), a mass-weighted mean that stays bounded at such a vertex: FLIP drift
+    // within 2 % at every N (it was unstable at N = 100 while the re-projection used the
+    // moved positions and their freshly deposited masses). USF (no such rule) gains energy
+    // at N = 100. Asserted: the period for USL and MUSL at every N, for USF up to N = 50;
+    // USL FLIP loses, never gains, energy; MUSL FLIP drifts by less than 5 %.
     for cells in [25, 50, 100] {
         for order in [UpdateOrder::Usl, UpdateOrder::Musl, UpdateOrder::Usf] {
             for (name, flip) in [("FLIP", 1.0), ("PIC", 0.0), ("blend 0.95", 0.95)] {
@@ -181,7 +206,14 @@ fn verify_bar_axial_vibration() {
                         r.energy_drift
                     );
                 }
-                if order == UpdateOrder::Usl || cells <= 50 {
+                if order == UpdateOrder::Musl && flip == 1.0 {
+                    assert!(
+                        r.energy_drift.abs() < 0.05,
+                        "MUSL FLIP N={cells}: {}",
+                        r.energy_drift
+                    );
+                }
+                if order != UpdateOrder::Usf || cells <= 50 {
                     assert!(
                         (r.period - 10.0).abs() < 0.1,
                         "{order:?} {name}: {}",

@@ -1,0 +1,107 @@
+//! CPU time (of the one worker thread) of the phases of a solid step (10^6 points, S1, lean J2, USL, Dienes) on the
+//! benchmark's case: `cargo run --release -p mpm --example solid_step_phases [threads] [dienes|hw|none]
+//! [usl|usf|musl]`.
+
+use grid::Grid;
+use mpm::shape_functions::Lattice;
+use mpm::{
+    FrameRotation, IsotropicSolid, SolidBody, SolidPoints, SolidSettings, UpdateOrder,
+    VertexConstraints,
+};
+
+/// CPU time of the calling thread in seconds (`/proc/thread-self/schedstat`, Linux), so
+/// that other load on the machine does not count; 0 where unavailable.
+fn thread_cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(0.0, |ns| ns * 1e-9)
+}
+
+fn main() {
+    let threads: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("thread pool");
+    let grid = Grid::new([0.0; 3], [1.0; 3], [64, 64, 64]).expect("grid");
+    let lat = Lattice::new(&grid);
+    let h = 1.0 / 64.0;
+    let pts = SolidPoints::fill_box(
+        &lat,
+        [7.0 * h; 3],
+        [57.0 * h; 3],
+        [2, 2, 2],
+        7800.0,
+        |_| true,
+        |x| {
+            [
+                50.0 * (x[1] - 0.5),
+                -50.0 * (x[0] - 0.5),
+                100.0 * (x[2] - 0.5),
+            ]
+        },
+    )
+    .expect("points");
+    let rotation = match std::env::args().nth(2).as_deref() {
+        Some("none") => FrameRotation::None,
+        Some("hw") => FrameRotation::HughesWinget,
+        _ => FrameRotation::Dienes,
+    };
+    let order = match std::env::args().nth(3).as_deref() {
+        Some("usf") => UpdateOrder::Usf,
+        Some("musl") => UpdateOrder::Musl,
+        _ => UpdateOrder::Usl,
+    };
+    let settings = SolidSettings {
+        sort_interval: 0,
+        rotation,
+        order,
+        ..SolidSettings::default()
+    };
+    let n = pts.len();
+    let mut body = SolidBody::new(
+        &grid,
+        pts,
+        IsotropicSolid::j2_linear(200e9, 0.3, 1e12, 1e9),
+        7800.0,
+        settings,
+        VertexConstraints::none(grid.num_vertices()),
+    )
+    .expect("body");
+    let dt = body.stable_time_step(0.3);
+    let steps = 10;
+    let mut t = [f64::INFINITY; 4];
+    pool.install(|| {
+        for s in 0..=steps {
+            let t0 = thread_cpu_seconds();
+            body.points.sort_by_cell(&lat);
+            let t1 = thread_cpu_seconds();
+            body.project_to_vertices(dt, None).expect("project");
+            let t2 = thread_cpu_seconds();
+            body.advance_vertices(dt, [0.0; 3]);
+            let t3 = thread_cpu_seconds();
+            body.interpolate_to_points(dt).expect("interpolate");
+            let t4 = thread_cpu_seconds();
+            if s > 0 {
+                t[0] = t[0].min(t1 - t0);
+                t[1] = t[1].min(t2 - t1);
+                t[2] = t[2].min(t3 - t2);
+                t[3] = t[3].min(t4 - t3);
+            }
+        }
+    });
+    let per = |x: f64| x / n as f64 * 1e9;
+    println!(
+        "{threads} threads, ns per point-step (fastest of {steps} steps): sort {:.1}, project {:.1}, advance {:.1}, interpolate {:.1}; total without sort {:.1} ({:.2} M point-steps/s)",
+        per(t[0]),
+        per(t[1]),
+        per(t[2]),
+        per(t[3]),
+        per(t[1] + t[2] + t[3]),
+        1e3 / per(t[1] + t[2] + t[3])
+    );
+}
