@@ -18,7 +18,10 @@
 //!   [`SolidSettings::small_mass_fraction`];
 //! - Dienes rotation of the stress: Dienes (1979) Acta Mech. 32:217; Hughes & Winget
 //!   (1980) IJNME 15:1862 — over groups of points in [`incremental_kinematics`];
-//! - uniform GIMP shape functions: Bardenhagen & Kober (2004) CMES 5:477 —
+//! - uniform GIMP shape functions: Bardenhagen & Kober (2004) CMES 5:477, with the point's
+//!   support mirrored across symmetry planes (ghost-vertex weights folded onto their mirror
+//!   vertices, vector data reflected: the half problem equals the full mirrored one); across
+//!   a face that is not a symmetry plane the support may not leave the grid (an error) —
 //!   [`shape_functions`];
 //! - plate points (METHOD sections 4 and 5b: layers at `z_l`, the normal, the rotation
 //!   rate with rotational inertia, Mindlin kinematics): Sulsky & Schreyer's plate MPM as

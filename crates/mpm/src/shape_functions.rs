@@ -1,7 +1,8 @@
 //! Point-to-vertex shape functions as tensor products of per-axis factors, fused for the
 //! per-point kernels: trilinear S1 (2 vertices per axis), nearest-grid-point S0, and
 //! uniform GIMP (Bardenhagen & Kober 2004, "The generalized interpolation material point
-//! method", CMES 5:477; 3 vertices per axis) against cell-crossing noise.
+//! method", CMES 5:477; 3 vertices per axis) against cell-crossing noise, with mirror
+//! images of the support at symmetry planes ([`for_each_gimp_mirrored`]).
 //!
 //! The grid crate's stencils are the reference definitions; these kernels compute the same
 //! numbers from six (or nine) 1D factors so that a point's 8 (or 27) weights and gradients
@@ -106,6 +107,144 @@ pub fn gimp_axis(xi: f64, cells: usize, inv_h: f64, l: f64) -> Option<AxisFactor
         dw[a] = df * inv_h;
     }
     Some(AxisFactors { first, w, dw })
+}
+
+/// GIMP factors along one axis where a grid face may be a mirror (symmetry) plane: the
+/// weight of a slot beyond a mirror face belongs to a ghost vertex, the mirror image of the
+/// vertex `target` inside (`flip` set: vector data there is reflected).
+#[derive(Debug, Clone, Copy)]
+pub struct MirroredAxis {
+    /// 1D weights per slot.
+    pub w: [f64; 3],
+    /// 1D derivatives per slot (divided by the spacing).
+    pub dw: [f64; 3],
+    /// The vertex each slot's weight goes to.
+    pub target: [usize; 3],
+    /// Whether the slot is a ghost (mirror image of `target`).
+    pub flip: [bool; 3],
+}
+
+/// [`gimp_axis`] with mirror planes at the lower and upper faces where `mirror` says so: a
+/// point whose support crosses a mirror face keeps its ghost weights (folded onto the
+/// mirror vertices, [`MirroredAxis`]); across a face that is not a mirror, `None` as there.
+#[inline]
+pub fn gimp_axis_mirrored(
+    xi: f64,
+    cells: usize,
+    inv_h: f64,
+    l: f64,
+    mirror: [bool; 2],
+) -> Option<MirroredAxis> {
+    if !(xi >= 0.0 && xi <= cells as f64) {
+        return None;
+    }
+    // xi >= 0: rounding half up by truncation
+    let first = (xi + 0.5) as u32 as isize - 1;
+    let n = cells as isize;
+    let mut out = MirroredAxis {
+        w: [0.0; 3],
+        dw: [0.0; 3],
+        target: [0; 3],
+        flip: [false; 3],
+    };
+    for a in 0..3 {
+        let v = first + a as isize;
+        let (f, df) = gimp_1d(xi - v as f64, l);
+        let (target, flip) = if v < 0 {
+            if !mirror[0] {
+                if f > 1e-14 {
+                    return None;
+                }
+                continue;
+            }
+            (-v, true)
+        } else if v > n {
+            if !mirror[1] {
+                if f > 1e-14 {
+                    return None;
+                }
+                continue;
+            }
+            (2 * n - v, true)
+        } else {
+            (v, false)
+        };
+        if !(0..=n).contains(&target) {
+            // (a ghost beyond a one-cell axis' far face carries no weight)
+            if f > 1e-14 {
+                return None;
+            }
+            continue;
+        }
+        out.w[a] = f;
+        out.dw[a] = df * inv_h;
+        out.target[a] = target as usize;
+        out.flip[a] = flip;
+    }
+    Some(out)
+}
+
+/// Calls `f(vertex, weight, gradient, flip)` for each GIMP vertex of `x` with non-zero
+/// weight, the grid faces marked in `mirror` (`[axis][lower, upper]`) being mirror planes:
+/// the weight of a ghost vertex beyond such a plane goes to its mirror vertex inside, with
+/// `flip` the bit mask of the axes across which it is mirrored (the kernel reflects vector
+/// data: a ghost's velocity is the reflection of its mirror vertex's, and what the point
+/// adds to the ghost its mirror image adds, reflected, to the mirror vertex). This is the
+/// point's support mirrored across the plane, the same sums as the full problem with the
+/// mirror image of every point. Returns false if the support leaves the grid through a
+/// face that is not a mirror.
+#[inline(always)]
+pub fn for_each_gimp_mirrored<F: FnMut(usize, f64, Vec3, u8)>(
+    lat: &Lattice,
+    map: &VertexMap,
+    x: Vec3,
+    l: Vec3,
+    mirror: [[bool; 2]; 3],
+    mut f: F,
+) -> bool {
+    let r = lat.reduced(x);
+    let (Some(ax), Some(ay), Some(az)) = (
+        gimp_axis_mirrored(r[0], lat.cells[0], lat.inv_h[0], l[0], mirror[0]),
+        gimp_axis_mirrored(r[1], lat.cells[1], lat.inv_h[1], l[1], mirror[1]),
+        gimp_axis_mirrored(r[2], lat.cells[2], lat.inv_h[2], l[2], mirror[2]),
+    ) else {
+        return false;
+    };
+    for c in 0..3 {
+        if az.w[c] == 0.0 && az.dw[c] == 0.0 {
+            continue;
+        }
+        for b in 0..3 {
+            if ay.w[b] == 0.0 && ay.dw[b] == 0.0 {
+                continue;
+            }
+            let wyz = ay.w[b] * az.w[c];
+            let dyz = ay.dw[b] * az.w[c];
+            let ydz = ay.w[b] * az.dw[c];
+            let flip_yz = ((ay.flip[b] as u8) << 1) | ((az.flip[c] as u8) << 2);
+            for a in 0..3 {
+                if ax.w[a] == 0.0 && ax.dw[a] == 0.0 {
+                    continue;
+                }
+                f(
+                    map.index(ax.target[a], ay.target[b], az.target[c]),
+                    ax.w[a] * wyz,
+                    [ax.dw[a] * wyz, ax.w[a] * dyz, ax.w[a] * ydz],
+                    flip_yz | ax.flip[a] as u8,
+                );
+            }
+        }
+    }
+    true
+}
+
+/// The reflection of a vector across the planes whose normal axes are set in `flip`.
+#[inline(always)]
+pub fn reflect(v: Vec3, flip: u8) -> Vec3 {
+    if flip == 0 {
+        return v;
+    }
+    std::array::from_fn(|a| if flip & (1 << a) != 0 { -v[a] } else { v[a] })
 }
 
 /// Reduced coordinates `(x - lower)/h` of a position.

@@ -17,8 +17,8 @@ use crate::incremental_kinematics::{LANES, rotate_stresses};
 use crate::material_response::{PointHistory, StressUpdate};
 use crate::parallel_deposit::{Accumulator, PairRecord, SlabPartition};
 use crate::shape_functions::{
-    Lattice, ShapeFunction, VertexMap, VertexMassRule, for_each_gimp_mapped,
-    for_each_linear_mapped, linear_frame, linear_rows,
+    Lattice, ShapeFunction, VertexMap, VertexMassRule, for_each_gimp_mirrored,
+    for_each_linear_mapped, linear_frame, linear_rows, reflect,
 };
 use crate::solid_points::SolidPoints;
 use crate::tensor3::{
@@ -181,21 +181,53 @@ struct GatherVertex {
 struct Shape {
     kind: ShapeFunction,
     half: Vec3,
+    /// Grid faces that are mirror (symmetry) planes for GIMP, `[axis][lower, upper]`.
+    mirror: [[bool; 2]; 3],
 }
 
 impl Shape {
+    /// Calls `f(vertex, weight, gradient, flip)` over the stencil of `x` (`flip`: the axes
+    /// across which a GIMP ghost vertex is mirrored, see [`for_each_gimp_mirrored`]; 0 for
+    /// S1). False outside the grid.
     #[inline(always)]
-    fn visit<F: FnMut(usize, f64, Vec3)>(
+    fn visit<F: FnMut(usize, f64, Vec3, u8)>(
         &self,
         lat: &Lattice,
         map: &VertexMap,
         x: Vec3,
-        f: F,
+        mut f: F,
     ) -> bool {
         match self.kind {
-            ShapeFunction::Linear => for_each_linear_mapped(lat, map, x, f),
-            ShapeFunction::Gimp => for_each_gimp_mapped(lat, map, x, self.half, f),
+            ShapeFunction::Linear => for_each_linear_mapped(lat, map, x, |v, w, g| f(v, w, g, 0)),
+            ShapeFunction::Gimp => for_each_gimp_mirrored(lat, map, x, self.half, self.mirror, f),
         }
+    }
+}
+
+impl Shape {
+    /// Whether vertex `v` holding `mass` is a small-mass vertex ([`SolidSettings::
+    /// small_mass_fraction`]) as the full, mirrored problem sees it: a vertex on a symmetry
+    /// plane of an active axis also holds the mass of the points' mirror images there (twice
+    /// its own per plane), so a half problem decides as the full one does.
+    #[inline]
+    fn small_mass(&self, lat: &Lattice, v: usize, mass: f64, min_mass: f64) -> bool {
+        if mass >= min_mass {
+            return false;
+        }
+        let ijk = [
+            v % lat.nv[0],
+            (v / lat.nv[0]) % lat.nv[1],
+            v / (lat.nv[0] * lat.nv[1]),
+        ];
+        let mut m = mass;
+        for a in 0..3 {
+            let on_mirror =
+                (ijk[a] == 0 && self.mirror[a][0]) || (ijk[a] == lat.cells[a] && self.mirror[a][1]);
+            if lat.cells[a] > 1 && on_mirror {
+                m *= 2.0;
+            }
+        }
+        m < min_mass
     }
 }
 
@@ -281,11 +313,18 @@ fn velocity_gradient_at(
     x: Vec3,
 ) -> Mat3 {
     let mut l = [[0.0; 3]; 3];
-    shape.visit(lat, gmap, x, |v, _, g| {
-        let vn = match small_mass {
-            Some((sums, min_mass, projected)) if sums[v].mass < min_mass => projected[v],
-            _ => vel[v],
-        };
+    shape.visit(lat, gmap, x, |v, _, g, flip| {
+        let vn = reflect(
+            match small_mass {
+                Some((sums, min_mass, projected))
+                    if shape.small_mass(lat, v, sums[v].mass, min_mass) =>
+                {
+                    projected[v]
+                }
+                _ => vel[v],
+            },
+            flip,
+        );
         for a in 0..3 {
             l[a][0] += vn[a] * g[0];
             l[a][1] += vn[a] * g[1];
@@ -509,6 +548,7 @@ impl<M: StressUpdate> SolidBody<M> {
         Shape {
             kind: self.settings.shape,
             half: std::array::from_fn(|a| 0.5 / n[a] as f64),
+            mirror: self.constraints.symmetry_faces(),
         }
     }
 
@@ -601,15 +641,16 @@ impl<M: StressUpdate> SolidBody<M> {
                 // -V sigma, once per point
                 let vs: Sym3 = std::array::from_fn(|c| -vol * s[c]);
                 let mu = [m * u[0], m * u[1], m * u[2]];
-                shape.visit(&lat, map, x, |v, w, g| {
+                shape.visit(&lat, map, x, |v, w, g, flip| {
                     let b = &mut buf[v];
                     b.mass += m * w;
                     b.volume += vol * w;
+                    let mu = reflect(mu, flip);
                     b.momentum[0] += w * mu[0];
                     b.momentum[1] += w * mu[1];
                     b.momentum[2] += w * mu[2];
                     if with_force {
-                        let sg = sym_mul_vec(&vs, g);
+                        let sg = reflect(sym_mul_vec(&vs, g), flip);
                         b.internal_force[0] += sg[0];
                         b.internal_force[1] += sg[1];
                         b.internal_force[2] += sg[2];
@@ -731,8 +772,8 @@ impl<M: StressUpdate> SolidBody<M> {
                     s[2] += pr[p];
                 }
                 let vol = pts.volume[p];
-                shape.visit(&lat, map, pts.position[p], |v, _, g| {
-                    let sg = sym_mul_vec(&s, g);
+                shape.visit(&lat, map, pts.position[p], |v, _, g, flip| {
+                    let sg = reflect(sym_mul_vec(&s, g), flip);
                     for a in 0..3 {
                         buf[v].0[a] -= vol * sg[a];
                     }
@@ -860,7 +901,7 @@ impl<M: StressUpdate> SolidBody<M> {
         // small-mass vertices; an empty vertex has zero velocity in both fields)
         let record = |v: usize| {
             let (s, vo, vn) = (&field.sums[v], field.velocity[v], field.velocity_new[v]);
-            let small = with_stress && s.mass > 0.0 && s.mass < min_mass;
+            let small = with_stress && s.mass > 0.0 && shape.small_mass(&lat, v, s.mass, min_mass);
             GatherVertex {
                 velocity: vn,
                 change: [vn[0] - vo[0], vn[1] - vo[1], vn[2] - vo[2]],
@@ -952,15 +993,16 @@ impl<M: StressUpdate> SolidBody<M> {
                     let mut vpic = [0.0; 3];
                     let mut dv = [0.0; 3];
                     let mut l = [[0.0; 3]; 3];
-                    let inside = shape.visit(&lat, &gmap, x, |v, w, g| {
+                    let inside = shape.visit(&lat, &gmap, x, |v, w, g, flip| {
                         let r = &gv[v];
-                        let vn = r.velocity;
+                        let vn = reflect(r.velocity, flip);
+                        let change = reflect(r.change, flip);
                         for a in 0..3 {
                             vpic[a] += w * vn[a];
-                            dv[a] += w * r.change[a];
+                            dv[a] += w * change[a];
                         }
                         if with_stress {
-                            let vg = r.gradient_velocity;
+                            let vg = reflect(r.gradient_velocity, flip);
                             for a in 0..3 {
                                 l[a][0] += vg[a] * g[0];
                                 l[a][1] += vg[a] * g[1];
@@ -993,7 +1035,8 @@ impl<M: StressUpdate> SolidBody<M> {
             |p, map, buf| {
                 let m = pts.mass[p];
                 let u = pts.velocity[p];
-                shape.visit(&lat, map, xs[p], |v, w, _| {
+                shape.visit(&lat, map, xs[p], |v, w, _, flip| {
+                    let u = reflect(u, flip);
                     for a in 0..3 {
                         buf[v].0[a] += m * w * u[a];
                     }

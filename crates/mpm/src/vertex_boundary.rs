@@ -81,6 +81,9 @@ impl From<&grid::Boundaries> for DomainFaces {
 pub struct VertexConstraints {
     entries: Vec<(usize, u8, u8)>,
     count: usize,
+    /// Grid faces that are symmetry planes, `[axis][lower, upper]`: GIMP mirrors a point's
+    /// support across them.
+    mirror: [[bool; 2]; 3],
 }
 
 fn mask(c: [bool; 3]) -> u8 {
@@ -93,6 +96,7 @@ impl VertexConstraints {
         VertexConstraints {
             entries: Vec::new(),
             count: vertex_count,
+            mirror: [[false; 2]; 3],
         }
     }
 
@@ -100,6 +104,12 @@ impl VertexConstraints {
     pub fn from_faces(grid: &Grid, faces: &DomainFaces) -> VertexConstraints {
         let nv = grid.vertices();
         let mut c = VertexConstraints::none(grid.num_vertices());
+        for a in 0..3 {
+            c.mirror[a] = [
+                faces.lower[a] == FaceCondition::Symmetry,
+                faces.upper[a] == FaceCondition::Symmetry,
+            ];
+        }
         for k in 0..nv[2] {
             for j in 0..nv[1] {
                 for i in 0..nv[0] {
@@ -206,6 +216,46 @@ impl VertexConstraints {
                 }
             }
         }
+    }
+
+    /// Declares the grid face of `axis` (`upper` or lower) a symmetry plane: its vertices
+    /// keep a zero normal velocity (and rotation-rate) component, and GIMP mirrors a
+    /// point's support across it ([`crate::shape_functions::for_each_gimp_mirrored`]).
+    ///
+    /// # Errors
+    /// [`MpmError::OutOfRange`] for an axis above 2 or a grid with another vertex count.
+    pub fn set_symmetry_face(
+        &mut self,
+        grid: &Grid,
+        axis: usize,
+        upper: bool,
+    ) -> Result<(), MpmError> {
+        if axis > 2 || grid.num_vertices() != self.count {
+            return Err(MpmError::OutOfRange {
+                what: "symmetry face axis (or grid)",
+                value: axis as f64,
+                range: "0, 1 or 2 on the grid of the constraints",
+            });
+        }
+        let nv = grid.vertices();
+        let layer = if upper { nv[axis] - 1 } else { 0 };
+        for k in 0..nv[2] {
+            for j in 0..nv[1] {
+                for i in 0..nv[0] {
+                    if [i, j, k][axis] == layer {
+                        self.symmetry(i + nv[0] * (j + nv[1] * k), axis)?;
+                    }
+                }
+            }
+        }
+        self.mirror[axis][upper as usize] = true;
+        Ok(())
+    }
+
+    /// The grid faces that are symmetry planes, `[axis][lower, upper]` (from
+    /// [`Self::from_faces`] or [`Self::set_symmetry_face`]).
+    pub fn symmetry_faces(&self) -> [[bool; 2]; 3] {
+        self.mirror
     }
 
     /// Number of grid vertices the constraints were built for.
