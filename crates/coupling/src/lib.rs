@@ -19,6 +19,8 @@
 //!   [`lagrangian_to_cells`];
 //! - cell -> vertex (mean) -> point (FLIP) transfers: Brackbill & Ruppel (1986) JCP 65 —
 //!   [`cells_to_points`];
+//! - the volume a solid carries across each face, consistent with its cell volumes, which the
+//!   fluids' face fluxes leave to it — [`solid_face_flux`];
 //! - the solid's micro-density in the equilibration from its EOS, with a tension floor
 //!   (a modified solid EOS) — [`solid_in_equilibration`];
 //! - the stage plan ("simulate only the effects a scene asks for") — [`stage_plan`];
@@ -33,6 +35,7 @@ pub mod conservation;
 pub mod error;
 pub mod lagrangian_to_cells;
 pub mod simulation;
+pub mod solid_face_flux;
 pub mod solid_in_equilibration;
 pub mod stage_plan;
 pub mod time_step_control;

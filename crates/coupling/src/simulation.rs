@@ -34,6 +34,7 @@ use crate::lagrangian_to_cells::{
     CellSums, VertexShare, deposit_point_domains_to_cells, interpolate_vertex_scalar_to_points,
     vertex_sums_to_cells,
 };
+use crate::solid_face_flux::{PointToCellRule, add_face_volume_fluxes};
 use crate::solid_in_equilibration::{
     SolidInEquilibration, mass_weighted_cell_mean, mean_stress_pressure,
 };
@@ -732,6 +733,36 @@ impl Simulation {
                     &s.equilibration,
                     &s.name,
                 )?;
+                // The volume the body carries across each face (only when every Lagrangian
+                // material gives it: plates do not).
+                let lm = &mut self.lagrangian[q];
+                if self.plates.is_empty() {
+                    let ppc = s.body.settings.points_per_cell;
+                    let rule = PointToCellRule {
+                        shape: s.body.settings.shape,
+                        transfer: self.numerics.solid_to_cells,
+                        half_width: std::array::from_fn(|a| 0.5 / ppc[a] as f64),
+                    };
+                    for f in lm.face_volume_flux.iter_mut() {
+                        f.iter_mut().for_each(|x| *x = 0.0);
+                    }
+                    add_face_volume_fluxes(
+                        &grid,
+                        &rule,
+                        &pts.volume,
+                        &pts.position,
+                        &pts.velocity,
+                        dt,
+                        &mut lm.face_volume_flux,
+                    )
+                    .map_err(|p| CouplingError::PointOutside {
+                        body: s.name.clone(),
+                        point: p,
+                        position: pts.position[p],
+                    })?;
+                } else {
+                    lm.face_volume_flux = Default::default();
+                }
             }
             for (q, p) in self.plates.iter_mut().enumerate() {
                 interpolate_vertex_scalar_to_points(

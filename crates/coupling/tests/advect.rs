@@ -107,9 +107,11 @@ fn a_copper_block_at_rest_in_air_stays_exactly_at_rest() {
     assert!(m.mass_drift < 1e-14);
 }
 
-/// The issue's `advect` case: block and air at 10 m/s. Not yet within its tolerances: the
-/// trace air inside the block's cells takes in the air that the donor-cell fluxes carry across
-/// the block's smeared edge, and its pressure rises (see the report).
+/// The issue's `advect` case: block and air at 10 m/s, with the seed's S1 transfer: the block
+/// translates to 1e-9 m, pressure stays at 101325 Pa within 1e-6 and no velocity departs by
+/// 1e-6 m/s. The air shares each face with the volume the block carries across it
+/// (`coupling::solid_face_flux`), so the air's cell volumes follow the block's exactly. The
+/// point-domain transfer is reported too (not asserted).
 #[test]
 #[ignore = "full size: cargo xtask verify"]
 fn verify_advect() {

@@ -127,8 +127,8 @@ fn report(label: &str, m: &Measured) {
 }
 
 /// Fast size: the coupled run is stable, conserves mass to round-off and the heavy piston keeps
-/// its speed (within 0.1%). The adiabat is checked by `verify_piston` (it does not yet hold
-/// within the 2%: gas collects in the trace fluid inside the piston's cells).
+/// its speed (within 0.1%); the pressure follows the adiabat within 2%. `verify_piston` checks
+/// the adiabat at 5 mm.
 #[test]
 fn a_heavy_piston_runs_into_a_gas_column_conserving_mass() {
     let m = piston(100, 0.5, SolidToCells::ShapeFunctions);
@@ -139,11 +139,7 @@ fn a_heavy_piston_runs_into_a_gas_column_conserving_mass() {
         "piston speed change {}",
         m.piston_speed_change
     );
-    assert!(
-        m.worst < 0.5,
-        "the pressure is not even near the adiabat: {}",
-        m.worst
-    );
+    assert!(m.worst < 0.02, "worst relative error {}", m.worst);
 }
 
 #[test]
@@ -151,7 +147,6 @@ fn a_heavy_piston_runs_into_a_gas_column_conserving_mass() {
 fn verify_piston() {
     let m = piston(200, 0.5, SolidToCells::ShapeFunctions);
     report("dx = 5 mm, S1 transfer", &m);
-    let d = piston(200, 0.5, SolidToCells::PointDomains);
-    report("dx = 5 mm, point-domain transfer", &d);
     assert!(m.worst < 0.02, "worst relative error {}", m.worst);
+    assert!(m.mass_drift < 1e-12, "mass drift {}", m.mass_drift);
 }

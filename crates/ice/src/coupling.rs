@@ -38,6 +38,14 @@ pub struct LagrangianMaterial {
     /// Output: change of the material's volume in each cell over the step
     /// (`-V theta kappa Dp`, eq. 4), m^3.
     pub volume_change: Vec<f64>,
+    /// Optional input: per axis, the volume of this material (m^3) that crosses each face in
+    /// the +axis direction during the step, as its points move. Faces normal to axis `a` are
+    /// indexed `i + d0 (j + d1 k)` with `(d0, d1, d2)` the cell counts plus one along `a`
+    /// (inactive axes: empty). Empty vectors: not given. When given, the fluids crossing a face
+    /// share only the part of it the material does not occupy, so that the fluids' cell
+    /// volumes follow this material's moving volume exactly (without it, donor-cell fluxes
+    /// smear the fluid across the material's edge and trace fluid is trapped in its cells).
+    pub face_volume_flux: [Vec<f64>; 3],
 }
 
 impl LagrangianMaterial {
@@ -53,6 +61,7 @@ impl LagrangianMaterial {
             stress_acceleration: vec![[0.0; 3]; num_cells],
             velocity_change: vec![[0.0; 3]; num_cells],
             volume_change: vec![0.0; num_cells],
+            face_volume_flux: Default::default(),
         }
     }
 
@@ -65,7 +74,7 @@ impl LagrangianMaterial {
         }
     }
 
-    pub(crate) fn validate(&self, num_cells: usize) -> Result<(), IceError> {
+    pub(crate) fn validate(&self, num_cells: usize, num_faces: [usize; 3]) -> Result<(), IceError> {
         let err = |what: String| {
             Err(IceError::Coupling {
                 material: self.name.clone(),
@@ -92,6 +101,19 @@ impl LagrangianMaterial {
                 return err(format!(
                     "{what} has {n} entries, the grid has {num_cells} cells"
                 ));
+            }
+        }
+        let given = self.face_volume_flux.iter().any(|f| !f.is_empty());
+        for (a, f) in self.face_volume_flux.iter().enumerate() {
+            if given && f.len() != num_faces[a] {
+                return err(format!(
+                    "face_volume_flux along axis {a} has {} entries, the grid has {} faces",
+                    f.len(),
+                    num_faces[a]
+                ));
+            }
+            if let Some(x) = f.iter().find(|x| !x.is_finite()) {
+                return err(format!("face_volume_flux along axis {a} holds {x}"));
             }
         }
         for c in 0..num_cells {

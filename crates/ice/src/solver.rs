@@ -167,6 +167,9 @@ struct Scratch {
     spec: Vec<f64>,
     /// Advective face fluxes per axis, `[(f * N + k) * 6 + j]`.
     adv_flux: [Vec<f64>; 3],
+    /// Volume of all Lagrangian materials crossing each face during the step (per axis), when
+    /// every one of them gives it; empty otherwise.
+    solid_face_flux: [Vec<f64>; 3],
 }
 
 /// The multi-material Eulerian solver.
@@ -572,7 +575,7 @@ impl IceSolver {
         }
         let n = self.layout.num_cells();
         for s in solids {
-            s.validate(n)?;
+            s.validate(n, self.layout.nfaces)?;
         }
         let s = &mut self.scratch;
         s.nmt = nmt;
@@ -602,6 +605,21 @@ impl IceSolver {
         resize(&mut s.solid_dvel, n * ns * 3);
         resize(&mut s.solid_dvol, n * ns);
         s.solid_kappa = solids.iter().map(|m| m.compressibility()).collect();
+        let all_fluxes = !solids.is_empty()
+            && solids
+                .iter()
+                .all(|m| m.face_volume_flux.iter().any(|f| !f.is_empty()));
+        for a in 0..3 {
+            s.solid_face_flux[a].clear();
+            if all_fluxes {
+                s.solid_face_flux[a].resize(self.layout.nfaces[a], 0.0);
+                for m in solids {
+                    for (t, x) in s.solid_face_flux[a].iter_mut().zip(&m.face_volume_flux[a]) {
+                        *t += x;
+                    }
+                }
+            }
+        }
         if s.solid_any.len() != n {
             s.solid_any = vec![false; n];
         }
@@ -1618,7 +1636,8 @@ impl IceSolver {
             let area = l.face_area(a, ijk);
             let dx = l.dx[a];
             let uf = &s.uf[a];
-            if nm == 1 {
+            let solid_flux = &s.solid_face_flux[a];
+            if nm == 1 && solid_flux.is_empty() {
                 // One material: no volume-fraction reconstruction, the face carries the
                 // donor's volume fraction.
                 let w = uf[f * nmt];
@@ -1710,12 +1729,33 @@ impl IceSolver {
                         s_face += theta_f[j];
                     }
                 }
-                let th = if s_face > 0.0 {
+                let mut th = if s_face > 0.0 {
                     theta_f[k] * s_cell / s_face
                 } else {
                     0.0
                 };
                 let w = uf[f * nmt + k];
+                if !solid_flux.is_empty() && w * area * dt != 0.0 {
+                    // The Lagrangian materials occupy the fraction phi of the face that their
+                    // crossing volume fills; the fluids share the rest in the donor's
+                    // proportions (the donor's own solid fraction is taken out).
+                    let face_volume = w * area * dt;
+                    let phi = (solid_flux[f] / face_volume).clamp(0.0, 1.0);
+                    let solid_in_donor: f64 = (nm..nmt).map(|q| s.theta[dk * nmt + q]).sum::<f64>();
+                    if solid_in_donor < 1.0 - 1e-12 {
+                        th *= (1.0 - phi) / (1.0 - solid_in_donor);
+                    }
+                    // Never more than the donor holds of this fluid (volume and mass; the
+                    // face density of the second-order reconstruction may exceed the donor's).
+                    let held = theta_donor[k] * l.volume(dk);
+                    let q1 = out[k * 6 + 1];
+                    let held = if q1 > 0.0 {
+                        held.min(mass_all[dk * nmt + k] / q1)
+                    } else {
+                        held
+                    };
+                    th = th.min(held / face_volume.abs());
+                }
                 let vf = th * w * area * dt;
                 let q = &mut out[k * 6..k * 6 + 6];
                 let mf = q[1] * vf;
@@ -1802,8 +1842,14 @@ impl IceSolver {
                         new_mass[k] = net(k, 0, mass_all[c * nmt + k]);
                     }
                     // Round-off residues (negative or below 1e-100 of the cell's mass, where
-                    // specific values would overflow) are dropped.
-                    let cell_mass: f64 = new_mass[..nm].iter().map(|x| x.max(0.0)).sum();
+                    // specific values would overflow) are dropped. The scale is the larger of
+                    // the fluids' mass after and before the step: a cell whose trace of fluid
+                    // all left through its faces keeps a round-off residue of what it held.
+                    let cell_mass: f64 = new_mass[..nm]
+                        .iter()
+                        .map(|x| x.max(0.0))
+                        .sum::<f64>()
+                        .max(mass_all[c * nmt..c * nmt + nm].iter().sum::<f64>());
                     for k in 0..nm {
                         let ik = c * nm + k;
                         let q = [

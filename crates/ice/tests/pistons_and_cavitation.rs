@@ -61,8 +61,9 @@ fn slab_cells(
 
 /// Coupling interface: a rigid slab (a Lagrangian material driven by the test) moving at
 /// u = 10 m/s through water pushes it like a piston: p - p0 = +rho c u ahead, -rho c u behind
-/// (within 2%), and the force read back through `velocity_change` is the pressure difference
-/// times the area (within 5%).
+/// (within 2% of the exact piston states), and the force read back through `velocity_change`
+/// is the pressure difference times the area (within 2%). The test drives the slab's cell
+/// data and the volume it carries across each face, as the coupling layer does.
 fn piston_case(n: usize, config: IceConfig, label: &str) {
     let u = 10.0;
     let grid = Grid::new([0.0; 3], [1.0, 0.01, 0.01], [n, 1, 1]).unwrap();
@@ -102,6 +103,16 @@ fn piston_case(n: usize, config: IceConfig, label: &str) {
             .stable_dt_with(std::slice::from_ref(&slab))
             .unwrap()
             .min(t_end - t);
+        // The slab's volume crossing each x face during the step: the part of [a, b] within
+        // u dt behind the face.
+        let area = lay.spacing()[1] * lay.spacing()[2];
+        let (a, b) = (a0 + u * t, b0 + u * t);
+        slab.face_volume_flux[0] = (0..=n)
+            .map(|f| {
+                let xf = f as f64 / n as f64;
+                area * (b.min(xf) - a.max(xf - u * dt)).max(0.0)
+            })
+            .collect();
         s.step(dt, std::slice::from_mut(&mut slab)).unwrap();
         if s.state.time > 0.5 * t_end {
             force += (0..lay.num_cells())
@@ -142,20 +153,14 @@ fn piston_case(n: usize, config: IceConfig, label: &str) {
         100.0 * eb,
         100.0 * ef
     );
-    // Ahead within 2% of the exact piston state, behind (the cells the slab vacates, filled
-    // through its mixed rear cell) within 4%, force within 5%, while the slab front is still in
-    // its first cell (N <= 200 here). When the front crosses whole cells (finer grids) a partly
-    // filled front cell transmits the slab velocity about 2% low and the read-back force
-    // fluctuates by about 10%: the bounds widen to 3%, 6% and 17% for that case.
-    let tol_scale = if n > 200 { 1.5 } else { 1.0 };
+    // Ahead and behind within 2% of the exact piston states, the force read back within 2%
+    // (the slab hands the Eulerian step the volume it carries across each face, so the water
+    // keeps exactly the room the slab leaves it).
     assert!(
-        ea.abs() < 0.02 * tol_scale && eb.abs() < 0.04 * tol_scale,
+        ea.abs() < 0.02 && eb.abs() < 0.02,
         "piston pressures off: {ea} {eb}"
     );
-    assert!(
-        ef.abs() < 0.05 * tol_scale.powi(3),
-        "slab force off by {ef}"
-    );
+    assert!(ef.abs() < 0.02, "slab force off by {ef}");
 }
 
 #[test]
@@ -249,14 +254,16 @@ fn verify_water_hammer_and_piston() {
         water_hammer(n, 500.0, true, "thermal strong");
         water_hammer(n, 2000.0, true, "thermal very strong");
     }
-    piston_case(
-        800,
-        IceConfig {
-            thermal: false,
-            ..config_second()
-        },
-        "explicit",
-    );
+    for n in [800, 1600] {
+        piston_case(
+            n,
+            IceConfig {
+                thermal: false,
+                ..config_second()
+            },
+            "explicit",
+        );
+    }
 }
 
 /// Water at p0 pulled apart at -100 | +100 m/s between two walls. With the cut-off model the
