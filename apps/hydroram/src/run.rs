@@ -62,6 +62,8 @@ pub struct RunSummary {
     pub checkpoints: usize,
     /// The conservation ledger's summary.
     pub conservation: String,
+    /// Wall-clock seconds per stage of the step (of this session of the run).
+    pub stage_seconds: Vec<(String, f64)>,
 }
 
 impl std::fmt::Display for RunSummary {
@@ -71,6 +73,13 @@ impl std::fmt::Display for RunSummary {
             "run summary: {} steps to t = {:e} s in {:.3} s wall time ({} retried attempts)",
             self.steps, self.time, self.wall_seconds, self.retries
         )?;
+        let total: f64 = self.stage_seconds.iter().map(|e| e.1).sum();
+        if total > 0.0 {
+            writeln!(f, "  wall time per stage:")?;
+            for (stage, t) in &self.stage_seconds {
+                writeln!(f, "    {stage}: {t:.3} s ({:.1}%)", 100.0 * t / total)?;
+            }
+        }
         writeln!(f, "  time step limited by:")?;
         for (k, n) in &self.limited_by {
             writeln!(f, "    {k}: {n} steps")?;
@@ -397,5 +406,11 @@ pub fn run(
         probe_rows,
         checkpoints,
         conservation: sim.ledger().summary(),
+        stage_seconds: sim
+            .stage_seconds()
+            .entries
+            .iter()
+            .map(|(k, v)| (k.to_string(), *v))
+            .collect(),
     })
 }

@@ -265,6 +265,7 @@ impl SimulationBuilder {
         }
         let mut sim = Simulation {
             share: VertexShare::new(&self.grid),
+            stage_seconds: StageSeconds::default(),
             grid: self.grid,
             boundaries: self.boundaries,
             ice: self.ice,
@@ -343,9 +344,40 @@ pub struct Simulation {
     last: Option<StepSummary>,
     scratch: Scratch,
     share: VertexShare,
+    /// Wall-clock seconds spent in each stage of the step (accepted and failed attempts).
+    stage_seconds: StageSeconds,
 }
 
-type Snapshot = (Option<IceSolver>, Vec<SolidMaterial>, Vec<PlateMaterial>);
+/// Wall-clock seconds per stage of the step, in the order the stages first ran.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct StageSeconds {
+    /// `(stage, seconds)`.
+    pub entries: Vec<(&'static str, f64)>,
+}
+
+impl StageSeconds {
+    fn add(&mut self, stage: &'static str, since: std::time::Instant) {
+        let dt = since.elapsed().as_secs_f64();
+        match self.entries.iter_mut().find(|e| e.0 == stage) {
+            Some(e) => e.1 += dt,
+            None => self.entries.push((stage, dt)),
+        }
+    }
+
+    /// Total over the stages.
+    pub fn total(&self) -> f64 {
+        self.entries.iter().map(|e| e.1).sum()
+    }
+}
+
+/// What a retried step starts again from: the Eulerian state with its boundary impulse, the
+/// solid points with their step counts, and the plate points (work arrays are rebuilt by the
+/// step, so they are not copied).
+type Snapshot = (
+    Option<(ice::IceState, [f64; 3])>,
+    Vec<(mpm::SolidPoints, usize)>,
+    Vec<mpm::plate_points::PlatePoints>,
+);
 
 /// The loop's own state besides the materials: what a restart restores with
 /// [`Simulation::restore_counters`] after putting back the Eulerian state, the points and the
@@ -401,6 +433,12 @@ impl Simulation {
     /// The conservation ledger.
     pub fn ledger(&self) -> &ConservationLedger {
         &self.ledger
+    }
+
+    /// Wall-clock time spent per stage so far (the time-step estimate, the Eulerian step, the
+    /// transfers and point updates).
+    pub fn stage_seconds(&self) -> &StageSeconds {
+        &self.stage_seconds
     }
 
     /// The loop's counters, for a checkpoint.
@@ -540,13 +578,30 @@ impl Simulation {
     }
 
     fn snapshot(&self) -> Snapshot {
-        (self.ice.clone(), self.solids.clone(), self.plates.clone())
+        (
+            self.ice
+                .as_ref()
+                .map(|i| (i.state.clone(), i.boundary_impulse)),
+            self.solids
+                .iter()
+                .map(|s| (s.body.points.clone(), s.body.steps_taken()))
+                .collect(),
+            self.plates.iter().map(|p| p.body.points.clone()).collect(),
+        )
     }
 
-    fn restore(&mut self, s: Snapshot) {
-        self.ice = s.0;
-        self.solids = s.1;
-        self.plates = s.2;
+    fn restore(&mut self, s: &Snapshot) {
+        if let (Some(ice), Some((state, impulse))) = (self.ice.as_mut(), &s.0) {
+            ice.state.clone_from(state);
+            ice.boundary_impulse = *impulse;
+        }
+        for (b, (points, steps)) in self.solids.iter_mut().zip(&s.1) {
+            b.body.points.clone_from(points);
+            b.body.set_steps_taken(*steps);
+        }
+        for (b, points) in self.plates.iter_mut().zip(&s.2) {
+            b.body.points.clone_from(points);
+        }
     }
 
     /// One accepted step towards `t_end`: the step from the stage limits, retried at smaller
@@ -562,7 +617,9 @@ impl Simulation {
         let mut attempts = 0;
         let mut cap = self.cap;
         loop {
+            let t0 = std::time::Instant::now();
             let limits = self.stage_limits()?;
+            self.stage_seconds.add("time-step estimate", t0);
             let choice = control.choose(&limits, cap, t_end - self.time)?;
             let result = self.advance(choice.dt).and_then(|()| self.check_finite());
             match result {
@@ -578,11 +635,11 @@ impl Simulation {
                     tracing::warn!(step = self.steps, dt = choice.dt, "step failed: {e}");
                     match &snapshot {
                         Some(s) if attempts <= control.max_retries => {
-                            self.restore(s.clone());
+                            self.restore(s);
                             cap = Some(choice.dt * control.retry_factor);
                         }
                         _ => {
-                            if let Some(s) = snapshot {
+                            if let Some(s) = &snapshot {
                                 self.restore(s);
                             }
                             return Err(CouplingError::StepFailed {
@@ -644,20 +701,28 @@ impl Simulation {
         match self.plan.kind {
             StepKind::FluidOnly => {
                 let _s = info_span!("ice step").entered();
+                let t0 = std::time::Instant::now();
                 if let Some(ice) = &mut self.ice {
                     ice.step(dt, &mut [])?;
                 }
+                self.stage_seconds.add("Eulerian step", t0);
                 Ok(())
             }
             StepKind::LagrangianOnly => {
                 let g = self.gravity;
+                let t0 = std::time::Instant::now();
                 for s in &mut self.solids {
                     let _s = info_span!("mpm solid step").entered();
                     s.body.step(dt, g).map_err(|e| mpm_error(&s.name, e))?;
                 }
+                self.stage_seconds.add("solid points step", t0);
+                let t0 = std::time::Instant::now();
                 for p in &mut self.plates {
                     let _s = info_span!("mpm plate step").entered();
                     p.body.step(dt, g).map_err(|e| mpm_error(&p.name, e))?;
+                }
+                if !self.plates.is_empty() {
+                    self.stage_seconds.add("plate points step", t0);
                 }
                 Ok(())
             }
@@ -673,6 +738,8 @@ impl Simulation {
             ));
         };
         let sc = &mut self.scratch;
+        let times = &mut self.stage_seconds;
+        let t0 = std::time::Instant::now();
         {
             let _s = info_span!("1+3 lagrangian to cells").entered();
             sc.vertex_pressure.resize(grid.num_vertices(), 0.0);
@@ -817,10 +884,14 @@ impl Simulation {
                 )?;
             }
         }
+        times.add("1+3 points to cells", t0);
+        let t0 = std::time::Instant::now();
         {
             let _s = info_span!("2+4+7 ice step with lagrangian materials").entered();
             ice.step(dt, &mut self.lagrangian)?;
         }
+        times.add("2+4+7 Eulerian step", t0);
+        let t0 = std::time::Instant::now();
         {
             let _s = info_span!("5+6 cells to points, stress update").entered();
             sc.dv.resize(grid.num_vertices(), [0.0; 3]);
@@ -846,6 +917,7 @@ impl Simulation {
                     .map_err(|e| mpm_error(&p.name, e))?;
             }
         }
+        times.add("5+6 cells to points, stress update", t0);
         Ok(())
     }
 
