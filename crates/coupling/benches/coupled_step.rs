@@ -1,6 +1,6 @@
 //! The coupled step on the `advect` scene (a copper block and the air around it moving at
 //! 10 m/s, 50^3 cells, 8000 points), and the cost the coupling adds to a fluid-only scene.
-#[path = "advect_scene.rs"]
+#[path = "common/advect_scene.rs"]
 mod advect_scene;
 use advect_scene::{advect_scene, ice};
 use coupling::{Numerics, SimulationBuilder, TimeStepControl};

@@ -2,7 +2,7 @@
 //! and the air around it moving at 10 m/s) at 50^3 cells with 8000 points and at twice the
 //! resolution (100^3 cells, 64000 points), in process CPU time, with the time per stage:
 //! `cargo run --release -p coupling --example coupled_rate -- [threads (default 1)] [steps]`.
-#[path = "../benches/advect_scene.rs"]
+#[path = "../benches/common/advect_scene.rs"]
 mod advect_scene;
 
 /// User + system CPU seconds of this process (Linux /proc/self/stat, 100 ticks per second).
