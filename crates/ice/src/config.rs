@@ -7,24 +7,38 @@ pub enum PressureFormulation {
     /// The seed's: `Dp` from the time-n face velocities; acoustic CFL.
     Explicit,
     /// Implicit ICE: the face velocities carry the unknown `Dp` gradient; one symmetric
-    /// positive-definite 7-point system per step, solved by preconditioned conjugate gradients;
-    /// advective CFL.
+    /// positive-definite 7-point system per step, solved by faer's preconditioned conjugate
+    /// gradients ([`crate::implicit_pressure`]); advective CFL (see [`IceConfig::cfl`]).
     Implicit {
-        /// Relative residual tolerance of the conjugate-gradient solve.
+        /// Relative residual tolerance (2-norm) of the conjugate-gradient solve.
         tolerance: f64,
         /// Iteration cap of the solve.
         max_iterations: usize,
+        /// Preconditioner of the solve.
+        preconditioner: PressurePreconditioner,
     },
 }
 
 impl PressureFormulation {
-    /// The implicit formulation with tolerance 1e-10 and at most 5000 iterations.
+    /// The implicit formulation with tolerance 1e-10, at most 5000 iterations and the line
+    /// preconditioner.
     pub fn implicit() -> Self {
         PressureFormulation::Implicit {
             tolerance: 1e-10,
             max_iterations: 5000,
+            preconditioner: PressurePreconditioner::Line,
         }
     }
+}
+
+/// Preconditioner of the implicit pressure solve ([`crate::implicit_pressure`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PressurePreconditioner {
+    /// The inverse diagonal.
+    Jacobi,
+    /// Line block-Jacobi (tridiagonal blocks along the grid lines), averaged over the active
+    /// axes: exact in 1D, symmetric under a permutation of the axes.
+    Line,
 }
 
 /// Advection scheme (METHOD step 7).
@@ -93,15 +107,21 @@ pub struct IceConfig {
     pub thermal: bool,
     /// Cavitation cut-off, if the scene asks for it.
     pub cavitation: Option<Cavitation>,
-    /// Courant number for [`crate::IceSolver::stable_dt`].
+    /// Courant number of [`crate::IceSolver::stable_dt`]: of the acoustic limit with the
+    /// explicit formulation, of the advective limit with the implicit one. The advective limit
+    /// counts the velocity a cell reaches within the step under its pressure-gradient and
+    /// gravity acceleration `a`: `dt sum_a (|u_a| + dt |a_a|) / dx_a <= cfl` (see
+    /// [`crate::DtLimits`]), so a fluid at rest with a pressure jump (a shock tube at t = 0)
+    /// starts with a finite step.
     pub cfl: f64,
     /// 1D geometry.
     pub geometry: Geometry,
     /// Equilibration: iteration cap.
     pub equilibration_max_iterations: usize,
-    /// Implicit formulation: the step never exceeds this multiple of the acoustic step
-    /// (the advective limit alone is unbounded in a fluid at rest).
-    pub implicit_acoustic_multiple: f64,
+    /// Largest step [`crate::IceSolver::stable_dt`] returns (s), for either formulation; by
+    /// default unbounded. A fluid at rest in equilibrium (uniform pressure, or hydrostatic)
+    /// has no advective limit at all: the implicit formulation then takes this step.
+    pub max_dt: f64,
 }
 
 impl Default for IceConfig {
@@ -116,7 +136,7 @@ impl Default for IceConfig {
             cfl: 0.4,
             geometry: Geometry::Cartesian,
             equilibration_max_iterations: 100,
-            implicit_acoustic_multiple: 10.0,
+            max_dt: f64::INFINITY,
         }
     }
 }

@@ -6,19 +6,41 @@
 //!
 //! a symmetric positive-definite 7-point system (the mixture compressibility makes it strictly
 //! diagonally dominant). Walls, symmetry planes and outflow faces have no coupling (zero
-//! normal gradient of Dp). Cavitated cells hold `Dp = 0` (rows and columns removed).
+//! normal gradient of Dp). Cavitated cells hold `Dp = 0` (their rows are the identity and their
+//! columns are dropped from the neighbours' rows).
 //!
-//! Solved by conjugate gradients with a Jacobi (diagonal) preconditioner, matrix-free on the
-//! stencil. Dot products are summed in fixed-size chunks in a fixed order, so the iterates are
-//! identical for every thread count.
+//! Solved with faer's preconditioned conjugate gradients
+//! (`faer::matrix_free::conjugate_gradient`, run with `Par::Seq`, so its reductions are summed
+//! in one fixed order) on the matrix-free stencil [`PressureSystem`] (a `faer` `LinOp`), with
+//! one of two preconditioners written here ([`Preconditioner`], a `faer` `Precond`):
+//! - Jacobi: the inverse diagonal;
+//! - line: the average over the active axes of the block-Jacobi preconditioners whose blocks
+//!   are the grid lines along that axis (each block the tridiagonal part of the matrix on the
+//!   line, factored once per solve by Thomas' algorithm). Exact in 1D (CG stops after one
+//!   iteration); averaging over the axes keeps it symmetric positive definite and invariant
+//!   under a permutation of the axes (a cubic problem stays symmetric).
+//!
+//! The operator and the preconditioners are applied element-wise (rayon over rows or lines,
+//! every entry computed by one fixed sequence of operations), so the iterates are identical
+//! for every thread count. A failed solve (no convergence within the iteration cap, or a
+//! matrix or preconditioner found not positive definite, reported with a NaN residual) is
+//! [`IceError::PressureSolve`].
 
+use crate::config::PressurePreconditioner;
 use crate::error::IceError;
 use crate::layout::Layout;
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::matrix_free::conjugate_gradient::{
+    CgError, CgParams, conjugate_gradient, conjugate_gradient_scratch,
+};
+use faer::matrix_free::{InitialGuessStatus, LinOp, Precond};
+use faer::{MatMut, MatRef, Par};
 use rayon::prelude::*;
 
-const CHUNK: usize = 4096;
+const MIN_LEN: usize = 512;
 
 /// The matrix, matrix-free.
+#[derive(Debug)]
 pub(crate) struct PressureSystem<'a> {
     pub layout: &'a Layout,
     /// Face weights `w_f` per axis.
@@ -59,9 +81,24 @@ impl PressureSystem<'_> {
         d
     }
 
-    fn apply(&self, x: &[f64], y: &mut [f64]) {
+    /// Coupling of cell `c` to its upper neighbour along `a` (0 when either is fixed or `c` is
+    /// the last cell of its line).
+    fn upper_weight(&self, a: usize, c: usize) -> f64 {
+        let l = self.layout;
+        let mut hi = l.coords(c);
+        if hi[a] + 1 >= l.n[a] {
+            return 0.0;
+        }
+        hi[a] += 1;
+        if self.fixed(c) || self.fixed(c + l.stride[a]) {
+            return 0.0;
+        }
+        self.face_weight[a][l.face(a, hi)]
+    }
+
+    fn apply_slice(&self, x: &[f64], y: &mut [f64]) {
         y.par_iter_mut()
-            .with_min_len(512)
+            .with_min_len(MIN_LEN)
             .enumerate()
             .for_each(|(c, yc)| {
                 if self.fixed(c) {
@@ -78,77 +115,419 @@ impl PressureSystem<'_> {
     }
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let partial: Vec<f64> = a
-        .par_chunks(CHUNK)
-        .zip(b.par_chunks(CHUNK))
-        .map(|(x, y)| x.iter().zip(y).map(|(p, q)| p * q).sum::<f64>())
-        .collect();
-    partial.iter().sum()
+/// Applies `f(input, output)` to every column of `rhs` into `out`, through contiguous copies
+/// when a column is strided (faer's work vectors are contiguous: no copy in practice).
+fn per_column(out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, f: impl Fn(&[f64], &mut [f64])) {
+    let mut out = out;
+    for j in 0..rhs.ncols() {
+        let input = rhs.col(j);
+        let contiguous_in = input.try_as_col_major().map(|v| v.as_slice());
+        let copied_in: Vec<f64>;
+        let x = match contiguous_in {
+            Some(s) => s,
+            None => {
+                copied_in = input.iter().copied().collect();
+                &copied_in
+            }
+        };
+        let mut col = out.rb_mut().col_mut(j);
+        match col.rb_mut().try_as_col_major_mut() {
+            Some(y) => f(x, y.as_slice_mut()),
+            None => {
+                let mut y = vec![0.0; x.len()];
+                f(x, &mut y);
+                for (i, v) in y.into_iter().enumerate() {
+                    col[i] = v;
+                }
+            }
+        }
+    }
 }
 
-/// Solves `A x = b` (x starts at 0); returns iterations and final relative residual.
+use faer::reborrow::*;
+
+impl LinOp<f64> for PressureSystem<'_> {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+    fn nrows(&self) -> usize {
+        self.layout.num_cells()
+    }
+    fn ncols(&self) -> usize {
+        self.layout.num_cells()
+    }
+    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _: &mut MemStack) {
+        per_column(out, rhs, |x, y| self.apply_slice(x, y));
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, s: &mut MemStack) {
+        // Real symmetric.
+        self.apply(out, rhs, par, s);
+    }
+}
+
+/// The cells of the grid lines along one axis, line after line (`lines * len` entries), and
+/// the Thomas factors of the tridiagonal block of each line: `lower[i]` the multiplier of the
+/// entry below the diagonal, `inv_pivot[i]` the inverse pivot.
+#[derive(Debug)]
+struct LineFactors {
+    len: usize,
+    cells: Vec<usize>,
+    position: Vec<usize>,
+    lower: Vec<f64>,
+    inv_pivot: Vec<f64>,
+}
+
+/// A preconditioner of the pressure system (see the module documentation).
+#[derive(Debug)]
+enum Preconditioner {
+    /// Inverse diagonal.
+    Jacobi(Vec<f64>),
+    /// Average of the line block-Jacobi inverses over the active axes.
+    Line(Vec<LineFactors>),
+}
+
+impl Preconditioner {
+    fn new(sys: &PressureSystem<'_>, kind: PressurePreconditioner) -> Self {
+        let l = sys.layout;
+        let n = l.num_cells();
+        let diag: Vec<f64> = (0..n)
+            .into_par_iter()
+            .with_min_len(MIN_LEN)
+            .map(|c| sys.diagonal(c))
+            .collect();
+        match kind {
+            PressurePreconditioner::Jacobi => {
+                Preconditioner::Jacobi(diag.iter().map(|d| 1.0 / d).collect())
+            }
+            PressurePreconditioner::Line => {
+                let mut axes = Vec::new();
+                for a in 0..3 {
+                    if !l.active[a] {
+                        continue;
+                    }
+                    let len = l.n[a];
+                    // The other two axes, lower first.
+                    let (b, c2) = match a {
+                        0 => (1, 2),
+                        1 => (0, 2),
+                        _ => (0, 1),
+                    };
+                    let lines = n / len;
+                    let mut cells = vec![0; n];
+                    cells
+                        .par_chunks_mut(len)
+                        .with_min_len((MIN_LEN / len).max(1))
+                        .enumerate()
+                        .for_each(|(line, row)| {
+                            let mut ijk = [0; 3];
+                            ijk[b] = line % l.n[b];
+                            ijk[c2] = line / l.n[b];
+                            for (t, cell) in row.iter_mut().enumerate() {
+                                ijk[a] = t;
+                                *cell = l.index(ijk);
+                            }
+                        });
+                    let mut lower = vec![0.0; n];
+                    let mut inv_pivot = vec![0.0; n];
+                    (
+                        cells.par_chunks(len),
+                        lower.par_chunks_mut(len),
+                        inv_pivot.par_chunks_mut(len),
+                    )
+                        .into_par_iter()
+                        .with_min_len((MIN_LEN / len).max(1))
+                        .for_each(|(row, lo, ip)| {
+                            let mut pivot = diag[row[0]];
+                            ip[0] = 1.0 / pivot;
+                            lo[0] = 0.0;
+                            for t in 1..len {
+                                // Off-diagonal entry -w between cells t-1 and t of the line.
+                                let e = -sys.upper_weight(a, row[t - 1]);
+                                let m = e / pivot;
+                                pivot = diag[row[t]] - m * e;
+                                lo[t] = m;
+                                ip[t] = 1.0 / pivot;
+                            }
+                        });
+                    debug_assert_eq!(lines * len, n);
+                    let mut position = vec![0; n];
+                    for (pos, &cell) in cells.iter().enumerate() {
+                        position[cell] = pos;
+                    }
+                    axes.push(LineFactors {
+                        len,
+                        cells,
+                        position,
+                        lower,
+                        inv_pivot,
+                    });
+                }
+                Preconditioner::Line(axes)
+            }
+        }
+    }
+
+    fn apply_slice(&self, r: &[f64], z: &mut [f64]) {
+        match self {
+            Preconditioner::Jacobi(inv) => {
+                z.par_iter_mut()
+                    .with_min_len(MIN_LEN)
+                    .zip(r)
+                    .zip(inv)
+                    .for_each(|((zi, ri), di)| *zi = ri * di);
+            }
+            Preconditioner::Line(axes) => {
+                // One line-ordered solution per axis, then the average per cell in axis order.
+                let sols: Vec<Vec<f64>> = axes
+                    .iter()
+                    .map(|f| {
+                        let mut y = vec![0.0; r.len()];
+                        (
+                            y.par_chunks_mut(f.len),
+                            f.cells.par_chunks(f.len),
+                            f.lower.par_chunks(f.len),
+                            f.inv_pivot.par_chunks(f.len),
+                        )
+                            .into_par_iter()
+                            .with_min_len((MIN_LEN / f.len).max(1))
+                            .for_each(|(y, cells, lo, ip)| {
+                                // L z = r (unit lower), then D L^T y = z.
+                                y[0] = r[cells[0]];
+                                for t in 1..f.len {
+                                    y[t] = r[cells[t]] - lo[t] * y[t - 1];
+                                }
+                                let last = f.len - 1;
+                                y[last] *= ip[last];
+                                for t in (0..last).rev() {
+                                    y[t] = y[t] * ip[t] - lo[t + 1] * y[t + 1];
+                                }
+                            });
+                        y
+                    })
+                    .collect();
+                let weight = 1.0 / axes.len() as f64;
+                match sols.len() {
+                    1 => {
+                        let f = &axes[0];
+                        // One axis: scatter back.
+                        z.par_chunks_mut(MIN_LEN).enumerate().for_each(|(ch, zc)| {
+                            for (i, zi) in zc.iter_mut().enumerate() {
+                                *zi = sols[0][line_position(f, ch * MIN_LEN + i)];
+                            }
+                        });
+                    }
+                    _ => {
+                        z.par_chunks_mut(MIN_LEN).enumerate().for_each(|(ch, zc)| {
+                            for (i, zi) in zc.iter_mut().enumerate() {
+                                let c = ch * MIN_LEN + i;
+                                let mut s = 0.0;
+                                for (f, y) in axes.iter().zip(&sols) {
+                                    s += y[line_position(f, c)];
+                                }
+                                *zi = s * weight;
+                            }
+                        });
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Index of cell `c` in the line-major order of `f` (the inverse of `f.cells`).
+#[inline]
+fn line_position(f: &LineFactors, c: usize) -> usize {
+    f.position[c]
+}
+
+impl LinOp<f64> for Preconditioner {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+    fn nrows(&self) -> usize {
+        match self {
+            Preconditioner::Jacobi(v) => v.len(),
+            Preconditioner::Line(axes) => axes.first().map_or(0, |f| f.cells.len()),
+        }
+    }
+    fn ncols(&self) -> usize {
+        self.nrows()
+    }
+    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _: &mut MemStack) {
+        per_column(out, rhs, |r, z| self.apply_slice(r, z));
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, s: &mut MemStack) {
+        self.apply(out, rhs, par, s);
+    }
+}
+
+impl Precond<f64> for Preconditioner {}
+
+/// Solves `A x = b` from `x = 0` to the relative residual `tolerance` (2-norm); returns the
+/// iterations and the final relative residual.
 pub(crate) fn solve_pressure_system(
     sys: &PressureSystem<'_>,
+    preconditioner: PressurePreconditioner,
     b: &[f64],
     x: &mut [f64],
     tolerance: f64,
     max_iterations: usize,
 ) -> Result<(usize, f64), IceError> {
     let n = b.len();
+    let precond = Preconditioner::new(sys, preconditioner);
+    // faer 0.24.4 leaves its residual vector uninitialised with `InitialGuessStatus::Zero`:
+    // start from an explicit zero instead (one more operator application).
     x.iter_mut().for_each(|v| *v = 0.0);
-    let inv_diag: Vec<f64> = (0..n)
-        .into_par_iter()
-        .with_min_len(512)
-        .map(|c| 1.0 / sys.diagonal(c))
-        .collect();
-    let mut r: Vec<f64> = b
-        .iter()
-        .enumerate()
-        .map(|(c, v)| if sys.fixed(c) { 0.0 } else { *v })
-        .collect();
-    let bnorm = dot(&r, &r).sqrt();
-    if bnorm == 0.0 {
-        return Ok((0, 0.0));
-    }
-    let mut z: Vec<f64> = r.iter().zip(&inv_diag).map(|(a, d)| a * d).collect();
-    let mut p = z.clone();
-    let mut ap = vec![0.0; n];
-    let mut rz = dot(&r, &z);
-    let mut res = 1.0;
-    for it in 1..=max_iterations {
-        sys.apply(&p, &mut ap);
-        let pap = dot(&p, &ap);
-        if !(pap > 0.0) {
-            return Err(IceError::PressureSolve {
-                iterations: it,
-                residual: res,
-            });
+    let params = CgParams {
+        initial_guess: InitialGuessStatus::MaybeNonZero,
+        abs_tolerance: 0.0,
+        rel_tolerance: tolerance,
+        max_iters: max_iterations,
+        ..CgParams::default()
+    };
+    let mut buf = MemBuffer::new(conjugate_gradient_scratch(&precond, sys, 1, Par::Seq));
+    let mut iterations = 0;
+    let result = conjugate_gradient(
+        MatMut::from_column_major_slice_mut(x, n, 1),
+        &precond,
+        sys,
+        MatRef::from_column_major_slice(b, n, 1),
+        params,
+        |_| iterations += 1,
+        Par::Seq,
+        MemStack::new(&mut buf),
+    );
+    match result {
+        Ok(info) => Ok((info.iter_count, info.rel_residual)),
+        Err(CgError::NoConvergence { rel_residual, .. }) => Err(IceError::PressureSolve {
+            iterations,
+            residual: rel_residual,
+        }),
+        Err(CgError::NonPositiveDefiniteOperator | CgError::NonPositiveDefinitePreconditioner) => {
+            Err(IceError::PressureSolve {
+                iterations,
+                residual: f64::NAN,
+            })
         }
-        let alpha = rz / pap;
-        x.par_iter_mut()
-            .zip(&p)
-            .for_each(|(xi, pi)| *xi += alpha * pi);
-        r.par_iter_mut()
-            .zip(&ap)
-            .for_each(|(ri, api)| *ri -= alpha * api);
-        res = dot(&r, &r).sqrt() / bnorm;
-        if res <= tolerance {
-            return Ok((it, res));
-        }
-        z.par_iter_mut()
-            .zip(&r)
-            .zip(&inv_diag)
-            .for_each(|((zi, ri), di)| *zi = ri * di);
-        let rz_new = dot(&r, &z);
-        let beta = rz_new / rz;
-        rz = rz_new;
-        p.par_iter_mut()
-            .zip(&z)
-            .for_each(|(pi, zi)| *pi = zi + beta * *pi);
     }
-    Err(IceError::PressureSolve {
-        iterations: max_iterations,
-        residual: res,
-    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Geometry;
+    use grid::{Boundaries, BoundaryKind, Grid};
+
+    fn layout(n: [usize; 3]) -> Layout {
+        let g = Grid::new([0.0; 3], [1.0; 3], n).unwrap();
+        Layout::new(
+            &g,
+            Boundaries::uniform(BoundaryKind::Wall),
+            Geometry::Cartesian,
+        )
+        .unwrap()
+    }
+
+    /// Varying weights and diagonal, one fixed cell.
+    fn system_data(l: &Layout) -> ([Vec<f64>; 3], Vec<f64>) {
+        let mut w: [Vec<f64>; 3] = Default::default();
+        for a in 0..3 {
+            w[a] = (0..l.nfaces[a])
+                .map(|f| 1.0 + 0.5 * ((f * 7 + a) % 5) as f64)
+                .collect();
+        }
+        let mut d: Vec<f64> = (0..l.num_cells())
+            .map(|c| 1e-3 * (1.0 + (c % 3) as f64))
+            .collect();
+        d[l.num_cells() / 2] = f64::INFINITY;
+        (w, d)
+    }
+
+    #[test]
+    fn line_positions_invert_the_line_order() {
+        let l = layout([4, 3, 5]);
+        let (w, d) = system_data(&l);
+        let sys = PressureSystem {
+            layout: &l,
+            face_weight: &w,
+            diag_extra: &d,
+        };
+        let Preconditioner::Line(axes) = Preconditioner::new(&sys, PressurePreconditioner::Line)
+        else {
+            panic!("line preconditioner expected")
+        };
+        assert_eq!(axes.len(), 3);
+        for f in &axes {
+            for (pos, &c) in f.cells.iter().enumerate() {
+                assert_eq!(line_position(f, c), pos);
+            }
+        }
+    }
+
+    /// Both preconditioners solve a 3D system to the tolerance (checked with the operator
+    /// itself), and agree with each other; in 1D the line preconditioner is exact.
+    #[test]
+    fn both_preconditioners_solve_the_system() {
+        for n in [[6, 5, 4], [40, 1, 1]] {
+            let l = layout(n);
+            let (w, d) = system_data(&l);
+            let sys = PressureSystem {
+                layout: &l,
+                face_weight: &w,
+                diag_extra: &d,
+            };
+            let nc = l.num_cells();
+            let b: Vec<f64> = (0..nc)
+                .map(|c| if sys.fixed(c) { 0.0 } else { (c as f64).sin() })
+                .collect();
+            let mut sols = Vec::new();
+            for kind in [PressurePreconditioner::Jacobi, PressurePreconditioner::Line] {
+                let mut x = vec![0.0; nc];
+                let (it, res) = solve_pressure_system(&sys, kind, &b, &mut x, 1e-12, 1000)
+                    .unwrap_or_else(|e| panic!("{kind:?} {n:?}: {e}"));
+                let mut ax = vec![0.0; nc];
+                sys.apply_slice(&x, &mut ax);
+                let r: f64 = ax
+                    .iter()
+                    .zip(&b)
+                    .map(|(p, q)| (p - q).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                let bn: f64 = b.iter().map(|v| v * v).sum::<f64>().sqrt();
+                assert!(
+                    r / bn < 1e-11 && res < 1e-12,
+                    "{kind:?} {n:?}: {} {res}",
+                    r / bn
+                );
+                assert_eq!(x[nc / 2], 0.0, "fixed cell moved");
+                if n[1] == 1 && kind == PressurePreconditioner::Line {
+                    assert!(it <= 2, "1D line preconditioner took {it} iterations");
+                }
+                sols.push(x);
+            }
+            let diff = sols[0]
+                .iter()
+                .zip(&sols[1])
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            let scale = sols[0].iter().map(|a| a.abs()).fold(0.0, f64::max);
+            assert!(diff < 1e-9 * scale, "solutions differ by {diff}");
+        }
+    }
+
+    #[test]
+    fn no_convergence_is_reported() {
+        let l = layout([30, 30, 1]);
+        let (w, d) = system_data(&l);
+        let sys = PressureSystem {
+            layout: &l,
+            face_weight: &w,
+            diag_extra: &d,
+        };
+        let b = vec![1.0; l.num_cells()];
+        let mut x = vec![0.0; l.num_cells()];
+        let e = solve_pressure_system(&sys, PressurePreconditioner::Jacobi, &b, &mut x, 1e-14, 3)
+            .unwrap_err();
+        assert!(matches!(e, IceError::PressureSolve { iterations: 3, .. }));
+    }
 }

@@ -6,7 +6,8 @@
 //! advection of mass, momentum, specific volume (and energy when thermal).
 //!
 //! It depends on `grid` (cells, faces, boundary kinds), `constitutive` (equations of state),
-//! `nalgebra` (the exchange solves) and `rayon`. It must not depend on `mpm`, on the coupling
+//! `nalgebra` (the exchange solves), `faer` (the conjugate gradients of the implicit pressure
+//! solve) and `rayon`. It must not depend on `mpm`, on the coupling
 //! layer, on the scene format or on output: Lagrangian materials reach it only through its
 //! coupling interface ([`coupling::LagrangianMaterial`]: cell-level mass, volume, momentum and
 //! stress-acceleration sources in, velocity and volume changes out).
@@ -41,6 +42,7 @@ pub mod solver;
 
 pub use config::{
     AdvectionOrder, Cavitation, Geometry, IceConfig, MomentumExchange, PressureFormulation,
+    PressurePreconditioner,
 };
 pub use coupling::LagrangianMaterial;
 pub use error::{IceError, MaterialCellState};

@@ -121,7 +121,11 @@ pub struct StepReport {
 pub struct DtLimits {
     /// Acoustic: `cfl / max sum_a (|u_a| + c) / dx_a` (explicit pressure).
     pub acoustic: f64,
-    /// Advective: `cfl / max sum_a |u_a| / dx_a` (implicit pressure); infinite at rest.
+    /// Advective (implicit pressure): the largest `dt` with
+    /// `dt sum_a (|u_a| + dt |a_a|) / dx_a <= cfl` in every cell, `a` the acceleration of the
+    /// mixture by the pressure gradient (over the lighter neighbour's density) and gravity, so
+    /// the velocity reached within the step counts; infinite for a fluid at rest in
+    /// equilibrium.
     pub advective: f64,
 }
 
@@ -473,12 +477,15 @@ impl IceSolver {
         let l = &self.layout;
         let s = &self.scratch;
         let nmt = s.nmt;
+        let g = self.config.gravity;
+        let cfl = self.config.cfl;
         let (ac, ad) = (0..l.num_cells())
             .into_par_iter()
             .with_min_len(MIN_LEN)
             .map(|c| {
                 let mut acoustic = 0.0f64;
                 let mut advective = 0.0f64;
+                let mut accel = 0.0f64;
                 let mut cmax = 0.0f64;
                 let mut umax = [0.0f64; 3];
                 for k in 0..nm {
@@ -500,24 +507,50 @@ impl IceSolver {
                     0.0
                 };
                 let c_cell = cmax.max(wood);
+                let ijk = l.coords(c);
                 for a in 0..3 {
                     if l.active[a] {
                         acoustic += (umax[a] + c_cell) / l.dx[a];
                         advective += umax[a] / l.dx[a];
+                        // Acceleration of the mixture across the interior faces of the cell
+                        // (pressure gradient over the lighter side's density, and gravity).
+                        let mut am = 0.0f64;
+                        let lower = (ijk[a] > 0).then(|| c - l.stride[a]);
+                        let upper = (ijk[a] + 1 < l.n[a]).then(|| c + l.stride[a]);
+                        for (lo, hi) in [lower.map(|nb| (nb, c)), upper.map(|nb| (c, nb))]
+                            .into_iter()
+                            .flatten()
+                        {
+                            let rho = s.rho_mix[lo].min(s.rho_mix[hi]);
+                            if rho > 0.0 {
+                                let grad = (s.p_eq[hi] - s.p_eq[lo]) / l.dx[a];
+                                am = am.max((g[a] - grad / rho).abs());
+                            }
+                        }
+                        accel += am / l.dx[a];
                     }
                 }
-                (acoustic, advective)
+                // The largest dt with dt (U + dt A) <= cfl, U = sum |u_a| / dx_a,
+                // A = sum |a_a| / dx_a.
+                let dt_adv = if advective > 0.0 || accel > 0.0 {
+                    2.0 * cfl / (advective + (advective * advective + 4.0 * cfl * accel).sqrt())
+                } else {
+                    f64::INFINITY
+                };
+                (acoustic, dt_adv)
             })
-            .reduce(|| (0.0, 0.0), |x, y| (x.0.max(y.0), x.1.max(y.1)));
-        let cfl = self.config.cfl;
+            .reduce(|| (0.0, f64::INFINITY), |x, y| (x.0.max(y.0), x.1.min(y.1)));
         Ok(DtLimits {
             acoustic: if ac > 0.0 { cfl / ac } else { f64::INFINITY },
-            advective: if ad > 0.0 { cfl / ad } else { f64::INFINITY },
+            advective: ad,
         })
     }
 
-    /// The stable step of the configured formulation (acoustic for explicit, advective for
-    /// implicit, the latter capped at `implicit_acoustic_multiple` acoustic steps).
+    /// The stable step of the configured formulation: the acoustic limit for explicit, the
+    /// advective limit (which counts the acceleration within the step, see
+    /// [`DtLimits::advective`]) for implicit; either at most [`IceConfig::max_dt`]. Infinite
+    /// for a fluid at rest in equilibrium under the implicit formulation without `max_dt`
+    /// (the caller clips the step to its output time).
     pub fn stable_dt(&mut self) -> Result<f64, IceError> {
         self.stable_dt_with(&[])
     }
@@ -525,12 +558,11 @@ impl IceSolver {
     /// [`IceSolver::stable_dt`] with Lagrangian materials present.
     pub fn stable_dt_with(&mut self, solids: &[LagrangianMaterial]) -> Result<f64, IceError> {
         let lim = self.dt_limits_with(solids)?;
-        Ok(match self.config.pressure {
+        let dt = match self.config.pressure {
             PressureFormulation::Explicit => lim.acoustic,
-            PressureFormulation::Implicit { .. } => lim
-                .advective
-                .min(self.config.implicit_acoustic_multiple * lim.acoustic),
-        })
+            PressureFormulation::Implicit { .. } => lim.advective,
+        };
+        Ok(dt.min(self.config.max_dt))
     }
 
     /// Advances the Eulerian materials by `dt` without Lagrangian materials.
@@ -1111,6 +1143,7 @@ impl IceSolver {
             PressureFormulation::Implicit {
                 tolerance,
                 max_iterations,
+                preconditioner,
             } => {
                 let nmt = s.nmt;
                 // Face coefficients w_f = A_f / dx sum_m theta_m,up vh_m.
@@ -1171,8 +1204,14 @@ impl IceSolver {
                     face_weight: &wf,
                     diag_extra: &diag,
                 };
-                let (iters, res) =
-                    solve_pressure_system(&system, &rhs, &mut s.dp, tolerance, max_iterations)?;
+                let (iters, res) = solve_pressure_system(
+                    &system,
+                    preconditioner,
+                    &rhs,
+                    &mut s.dp,
+                    tolerance,
+                    max_iterations,
+                )?;
                 report.pressure_iterations = iters;
                 report.pressure_residual = res;
                 // Correct the face velocities and fluxes with the gradient of Dp.

@@ -104,3 +104,17 @@ pub fn config_second() -> IceConfig {
 pub fn orders(errors: &[f64]) -> Vec<f64> {
     errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
 }
+
+/// Runs steps of `stable_dt` to `t_end`; returns the steps and the mean ratio of the step to
+/// the acoustic (explicit) limit of the same state.
+pub fn run_with_dt_ratio(s: &mut IceSolver, t_end: f64) -> (usize, f64) {
+    let (mut steps, mut ratio) = (0usize, 0.0);
+    while s.state.time < t_end * (1.0 - 1e-12) {
+        let acoustic = s.dt_limits().unwrap().acoustic;
+        let dt = s.stable_dt().unwrap().min(t_end - s.state.time);
+        s.step_eulerian(dt).unwrap();
+        ratio += dt / acoustic;
+        steps += 1;
+    }
+    (steps, ratio / steps.max(1) as f64)
+}

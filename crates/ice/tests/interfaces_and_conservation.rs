@@ -100,7 +100,7 @@ fn abgrall_report(n: usize, config: IceConfig, label: &str) {
 #[test]
 fn abgrall_interface_condition_holds() {
     abgrall_report(50, config_second(), "explicit 2nd order");
-    abgrall_report(50, implicit(), "implicit (acoustic Courant 1)");
+    abgrall_report(50, implicit(), "implicit (advective step)");
     let (dp, du, dm) = abgrall(
         50,
         water(),
@@ -157,16 +157,15 @@ fn abgrall_interface_condition_holds_barotropic() {
 #[ignore = "full size: cargo xtask verify"]
 fn verify_abgrall() {
     abgrall_report(200, config_second(), "explicit 2nd order");
-    abgrall_report(200, implicit(), "implicit (acoustic Courant 1)");
+    abgrall_report(200, implicit(), "implicit (advective step)");
 }
 
 /// A closed box (walls) with a moving water blob in air and a pressure jump.
-/// Implicit pressure at acoustic Courant 1 (the box has a strong pressure jump: a larger step
-/// would move the air several cells in one step).
+/// Implicit pressure at its own (advective) step, which counts the acceleration within the
+/// step (the box has a strong pressure jump in air at rest).
 fn implicit() -> IceConfig {
     IceConfig {
         pressure: PressureFormulation::implicit(),
-        implicit_acoustic_multiple: 2.5,
         ..config_second()
     }
 }

@@ -7,6 +7,7 @@ use grid::{Boundaries, BoundaryKind, Grid};
 use ice::exact_riemann::{self, RiemannSide};
 use ice::{
     Cavitation, CellInit, FluidMaterial, IceConfig, IceSolver, LagrangianMaterial, MaterialInit,
+    PressureFormulation,
 };
 
 const P0: f64 = 1e5;
@@ -168,10 +169,15 @@ fn coupled_rigid_slab_pushes_water_like_a_piston() {
         },
         "explicit",
     );
+    // The implicit formulation with a user maximum step of about 2.5 acoustic steps
+    // (0.4 dx / c = 1.2e-6 s): the whole run (1.2e-4 s) is shorter than one advective step
+    // (0.4 dx / 10 m/s = 2e-4 s), and the slab's kinematics, imposed once per step, displace
+    // u dt of water per step through the equilibration, which the coupling layer's own time
+    // step bounds.
     let imp = IceConfig {
         thermal: false,
-        pressure: ice::PressureFormulation::implicit(),
-        implicit_acoustic_multiple: 2.5,
+        pressure: PressureFormulation::implicit(),
+        max_dt: 3e-6,
         ..config_second()
     };
     piston_case(200, imp, "implicit");
@@ -179,8 +185,16 @@ fn coupled_rigid_slab_pushes_water_like_a_piston() {
 
 /// Water flowing at `u` into a wall at x = 0 (the frame in which the wall moves into still
 /// water at `u`): the reflected wave's plateau against the exact solution (the Riemann
-/// problem of the flow against its mirror image: acoustic limit rho c u, and the Hugoniot).
-fn water_hammer(n: usize, u: f64, thermal: bool, label: &str) -> (f64, f64) {
+/// problem of the flow against its mirror image: acoustic limit rho c u, and the Hugoniot),
+/// measured over [0.1, 0.4] when the shock has run `transits` metres (0.5: half the tube).
+fn water_hammer(
+    n: usize,
+    u: f64,
+    thermal: bool,
+    pressure: PressureFormulation,
+    transits: f64,
+    label: &str,
+) -> (f64, f64) {
     let eos = if thermal {
         stiffened(4.4, 6e8)
     } else {
@@ -191,6 +205,7 @@ fn water_hammer(n: usize, u: f64, thermal: bool, label: &str) -> (f64, f64) {
     b.lower[0] = BoundaryKind::Wall;
     let cfg = IceConfig {
         thermal,
+        pressure,
         ..config_second()
     };
     let mut s = IceSolver::new(&grid, b, vec![FluidMaterial::new("water", eos)], cfg).unwrap();
@@ -206,14 +221,14 @@ fn water_hammer(n: usize, u: f64, thermal: bool, label: &str) -> (f64, f64) {
     let w = RiemannSide::stiffened(1000.0, u, P0, 4.4, 6e8);
     let exact = exact_riemann::solve(w, RiemannSide { u: -u, ..w }).unwrap();
     let shock_speed = exact.wave_positions(1.0, 0.0)[3];
-    let t_end = 0.5 / shock_speed;
-    s.run_until(t_end).unwrap();
+    let t_end = transits / shock_speed;
+    let (steps, ratio) = run_with_dt_ratio(&mut s, t_end);
     let p = mean_over(&s, 0.1, 0.4, |c| s.pressure(c));
     let rho = mean_over(&s, 0.1, 0.4, |c| s.density(c));
     let ep = (p - exact.p_star) / (exact.p_star - P0);
     let er = (rho - exact.rho_star_left) / (exact.rho_star_left - 1000.0);
     println!(
-        "verify: ice water hammer {label} u={u} N={n}: plateau p - p0 = {:.4e} Pa (exact {:.4e}, acoustic rho c u {:.4e}), error {:+.2}% of the jump, density jump error {:+.2}%",
+        "verify: ice water hammer {label} u={u} N={n} t={t_end:.3e} steps {steps} (mean dt / acoustic dt {ratio:.1}): plateau p - p0 = {:.4e} Pa (exact {:.4e}, acoustic rho c u {:.4e}), error {:+.2}% of the jump, density jump error {:+.2}%",
         p - P0,
         exact.p_star - P0,
         rho_c() * u,
@@ -225,29 +240,82 @@ fn water_hammer(n: usize, u: f64, thermal: bool, label: &str) -> (f64, f64) {
 
 #[test]
 fn water_hammer_acoustic_and_strong_hugoniot() {
-    let (ep, _) = water_hammer(200, 10.0, false, "barotropic");
+    let exp = PressureFormulation::Explicit;
+    let (ep, _) = water_hammer(200, 10.0, false, exp, 0.5, "barotropic");
     assert!(ep.abs() < 0.02);
     // Acoustic: the exact jump itself is within 1% of rho c u at 10 m/s.
     let w = RiemannSide::stiffened(1000.0, 10.0, P0, 4.4, 6e8);
     let ex = exact_riemann::solve(w, RiemannSide { u: -10.0, ..w }).unwrap();
     assert!(((ex.p_star - P0) / (rho_c() * 10.0) - 1.0).abs() < 0.01);
-    let (ep, er) = water_hammer(200, 10.0, true, "thermal");
+    let (ep, er) = water_hammer(200, 10.0, true, exp, 0.5, "thermal");
     assert!(ep.abs() < 0.02 && er.abs() < 0.03);
     // Strong: 500 m/s into the wall, p* about 1.6 GPa: Hugoniot (thermal stiffened gas).
-    let (ep, er) = water_hammer(200, 500.0, true, "thermal strong");
+    let (ep, er) = water_hammer(200, 500.0, true, exp, 0.5, "thermal strong");
     assert!(
         ep.abs() < 0.02 && er.abs() < 0.02,
         "strong hammer off: {ep} {er}"
     );
 }
 
+/// The low-Mach case of the implicit formulation. At 10 m/s the advective step is about 165
+/// acoustic steps (acoustic Courant number about 65): like backward Euler, the implicit step
+/// smears the front over a width of about (distance run) / sqrt(2 steps), so at N = 200 and
+/// half a transit (2 steps) there is no plateau yet (26% low). The implicit variant therefore
+/// uses a finer tube (N = 4000) and lets the shock run 0.8 m (about 50 steps): the window
+/// [0.1, 0.4] is then more than three smearing widths behind the front, and the same 2%
+/// (pressure) and 3% (density) bounds as explicit hold. The strong hammer (500 m/s, Mach
+/// 0.3, about 4 acoustic steps per step) keeps the explicit bounds.
+#[test]
+fn water_hammer_implicit_at_the_advective_step() {
+    let imp = PressureFormulation::implicit();
+    let (ep, _) = water_hammer(4000, 10.0, false, imp, 0.8, "implicit barotropic");
+    assert!(ep.abs() < 0.02, "implicit hammer off: {ep}");
+    let (ep, er) = water_hammer(4000, 10.0, true, imp, 0.8, "implicit thermal");
+    assert!(ep.abs() < 0.02 && er.abs() < 0.03, "{ep} {er}");
+    let (ep, er) = water_hammer(400, 500.0, true, imp, 0.5, "implicit thermal strong");
+    assert!(ep.abs() < 0.02 && er.abs() < 0.02, "{ep} {er}");
+}
+
 #[test]
 #[ignore = "full size: cargo xtask verify"]
 fn verify_water_hammer_and_piston() {
-    for n in [400, 1600] {
-        water_hammer(n, 10.0, false, "barotropic");
-        water_hammer(n, 500.0, true, "thermal strong");
-        water_hammer(n, 2000.0, true, "thermal very strong");
+    for pressure in [
+        PressureFormulation::Explicit,
+        PressureFormulation::implicit(),
+    ] {
+        let f = if pressure == PressureFormulation::Explicit {
+            ""
+        } else {
+            "implicit "
+        };
+        // Implicit at 10 m/s: the finer tube and longer run of the fast test, refined.
+        let (slow_n, slow_run) = if f.is_empty() {
+            ([400, 1600], 0.5)
+        } else {
+            ([4000, 16000], 0.8)
+        };
+        for (n, slow) in [400, 1600].into_iter().zip(slow_n) {
+            let (ep, _) = water_hammer(
+                slow,
+                10.0,
+                false,
+                pressure,
+                slow_run,
+                &format!("{f}barotropic"),
+            );
+            assert!(ep.abs() < 0.02);
+            let (ep, er) =
+                water_hammer(n, 500.0, true, pressure, 0.5, &format!("{f}thermal strong"));
+            assert!(ep.abs() < 0.02 && er.abs() < 0.02);
+            water_hammer(
+                n,
+                2000.0,
+                true,
+                pressure,
+                0.5,
+                &format!("{f}thermal very strong"),
+            );
+        }
     }
     piston_case(
         800,
@@ -264,7 +332,12 @@ fn verify_water_hammer_and_piston() {
 /// waves reflected at the walls come back. Returns (max void, time the void of the two centre
 /// cells vanished under a pressure above 1e7 Pa after having opened (NaN if it did not),
 /// min pressure, all finite).
-fn pulled_apart(n: usize, cavitation: bool, t_end: f64) -> (f64, f64, f64, bool) {
+fn pulled_apart(
+    n: usize,
+    cavitation: bool,
+    pressure: PressureFormulation,
+    t_end: f64,
+) -> (f64, f64, f64, bool) {
     let p_cav = 2340.0; // vapour pressure of water at 20 C
     let grid = Grid::new([0.0; 3], [1.0, 0.01, 0.01], [n, 1, 1]).unwrap();
     let (mats, air) = if cavitation {
@@ -292,6 +365,7 @@ fn pulled_apart(n: usize, cavitation: bool, t_end: f64) -> (f64, f64, f64, bool)
     let cfg = IceConfig {
         thermal: false,
         cavitation: cavitation.then_some(Cavitation { pressure: p_cav }),
+        pressure,
         ..config_second()
     };
     let mut s = IceSolver::new(&grid, Boundaries::uniform(BoundaryKind::Wall), mats, cfg).unwrap();
@@ -341,13 +415,12 @@ fn pulled_apart(n: usize, cavitation: bool, t_end: f64) -> (f64, f64, f64, bool)
     (vmax, closed, pmin, finite)
 }
 
-#[test]
-fn cavitation_opens_and_collapses() {
+fn cavitation_case(n: usize, pressure: PressureFormulation, label: &str) {
     // The halves separate at 200 m/s and a void opens at the centre; the wall reflections
     // (rho c u = 1.6e8 Pa) come back after about 0.6 ms and close it with a water hammer.
-    let (vmax, closed, pmin, finite) = pulled_apart(100, true, 1.6e-3);
+    let (vmax, closed, pmin, finite) = pulled_apart(n, true, pressure, 1.6e-3);
     println!(
-        "verify: ice cavitation cut-off N=100: max void fraction {vmax:.3e}, void closed at {:.3} ms, min p {pmin:.1} Pa (p_cav 2340)",
+        "verify: ice cavitation cut-off {label} N={n}: max void fraction {vmax:.3e}, void closed at {:.3} ms, min p {pmin:.1} Pa (p_cav 2340)",
         closed * 1e3
     );
     assert!(finite && pmin >= 2340.0 && vmax > 0.5);
@@ -355,26 +428,27 @@ fn cavitation_opens_and_collapses() {
         closed > 0.4e-3 && closed < 0.9e-3,
         "void closed at {closed}"
     );
-    let (amax, _, pmin, finite) = pulled_apart(100, false, 1.6e-3);
+    let (amax, _, pmin, finite) = pulled_apart(n, false, pressure, 1.6e-3);
     println!(
-        "verify: ice cavitation seed 1% air N=100: max air fraction {amax:.3e}, min p {pmin:.3e} Pa"
+        "verify: ice cavitation seed 1% air {label} N={n}: max air fraction {amax:.3e}, min p {pmin:.3e} Pa"
     );
     assert!(finite && pmin >= 0.0 && amax > 0.02);
 }
 
 #[test]
+fn cavitation_opens_and_collapses() {
+    cavitation_case(100, PressureFormulation::Explicit, "explicit");
+}
+
+/// The same bounds at the advective step (the 100 m/s flow makes it about 7 acoustic steps).
+#[test]
+fn cavitation_opens_and_collapses_implicit() {
+    cavitation_case(100, PressureFormulation::implicit(), "implicit");
+}
+
+#[test]
 #[ignore = "full size: cargo xtask verify"]
 fn verify_cavitation() {
-    let n = 400;
-    let (vmax, closed, pmin, finite) = pulled_apart(n, true, 1.6e-3);
-    println!(
-        "verify: ice cavitation cut-off N={n}: max void fraction {vmax:.3e}, void closed at {:.3} ms, min p {pmin:.1} Pa",
-        closed * 1e3
-    );
-    assert!(finite && pmin >= 2340.0 && vmax > 0.5 && closed > 0.4e-3 && closed < 0.9e-3);
-    let (amax, _, pmin, finite) = pulled_apart(n, false, 1.6e-3);
-    println!(
-        "verify: ice cavitation seed 1% air N={n}: max air fraction {amax:.3e}, min p {pmin:.3e} Pa"
-    );
-    assert!(finite && pmin >= 0.0);
+    cavitation_case(400, PressureFormulation::Explicit, "explicit");
+    cavitation_case(400, PressureFormulation::implicit(), "implicit");
 }

@@ -4,12 +4,14 @@ use common::*;
 use ice::exact_riemann::{self, RiemannSide};
 use ice::{IceConfig, IceSolver, PressureFormulation};
 
-/// Implicit pressure at acoustic Courant number 1.0 (2.5 times the explicit step of CFL 0.4):
-/// shock tubes have no slow advective scale, the gain of the implicit form is elsewhere.
+/// Implicit pressure at its own (advective) step. Shock tubes have no slow advective scale:
+/// behind the waves the flow speed is a fraction of the sound speed, so the step is about
+/// 1.5 to 8 acoustic steps (printed per case). The implicit step smears the acoustic waves
+/// over more cells than the explicit one (its acoustic damping grows with the acoustic
+/// Courant number), so the L1 bounds are looser than explicit where stated.
 fn implicit_config() -> IceConfig {
     IceConfig {
         pressure: PressureFormulation::implicit(),
-        implicit_acoustic_multiple: 2.5,
         ..config_second()
     }
 }
@@ -42,7 +44,7 @@ fn sod_case(cells: &[usize], config: IceConfig, label: &str) -> Vec<f64> {
     let mut errs = Vec::new();
     for &n in cells {
         let mut s = shock_tube(n, 1.0, 0.5, l, r, false, config.clone());
-        let steps = s.run_until(0.2).unwrap();
+        let (steps, ratio) = run_with_dt_ratio(&mut s, 0.2);
         let e = l1_errors(&s, l, r, 0.5);
         errs.push(e[0]);
         // Star region between the rarefaction tail (0.486) and the shock (0.850), away from both.
@@ -52,7 +54,7 @@ fn sod_case(cells: &[usize], config: IceConfig, label: &str) -> Vec<f64> {
             (u - exact.u_star) / exact.u_star,
         );
         println!(
-            "verify: ice sod {label} N={n} steps {steps}: L1(rho) = {:.3e}, L1(u) = {:.3e}, L1(p) = {:.3e}, p* err {:+.2}%, u* err {:+.2}%",
+            "verify: ice sod {label} N={n} steps {steps} (mean dt / acoustic dt {ratio:.2}): L1(rho) = {:.3e}, L1(u) = {:.3e}, L1(p) = {:.3e}, p* err {:+.2}%, u* err {:+.2}%",
             e[0],
             e[1],
             e[2],
@@ -130,8 +132,12 @@ fn toro_case(n: usize, config: IceConfig, label: &str) -> Vec<f64> {
         let mut s = shock_tube(n, 1.0, 0.5, l, r, false, config.clone());
         let mut min_rho = f64::INFINITY;
         let mut min_p = f64::INFINITY;
+        let (mut steps, mut ratio) = (0usize, 0.0);
         while s.state.time < tend * (1.0 - 1e-12) {
+            let acoustic = s.dt_limits().unwrap().acoustic;
             let dt = s.stable_dt().unwrap().min(tend - s.state.time);
+            ratio += dt / acoustic;
+            steps += 1;
             s.step_eulerian(dt).unwrap_or_else(|e| {
                 panic!("Toro test {} failed at t = {}: {e}", t + 1, s.state.time)
             });
@@ -143,8 +149,9 @@ fn toro_case(n: usize, config: IceConfig, label: &str) -> Vec<f64> {
         let e = l1_errors(&s, l, r, 0.5);
         let scale = [l.rho.max(r.rho), 1.0, l.p.max(r.p)];
         println!(
-            "verify: ice toro test {} {label} N={n}: L1(rho) = {:.3e}, L1(u) = {:.3e}, L1(p) = {:.3e} (L1(p)/p_max = {:.2e}), min rho {:.3e}, min p {:.3e}",
+            "verify: ice toro test {} {label} N={n} steps {steps} (mean dt / acoustic dt {:.2}): L1(rho) = {:.3e}, L1(u) = {:.3e}, L1(p) = {:.3e} (L1(p)/p_max = {:.2e}), min rho {:.3e}, min p {:.3e}",
             t + 1,
+            ratio / steps as f64,
             e[0],
             e[1],
             e[2],
@@ -203,12 +210,12 @@ fn water_air_case(cells: &[usize], config: IceConfig, label: &str) -> Vec<f64> {
     let mut errs = Vec::new();
     for &n in cells {
         let mut s = shock_tube(n, 1.0, 0.7, l, r, true, config.clone());
-        let steps = s.run_until(240e-6).unwrap();
+        let (steps, ratio) = run_with_dt_ratio(&mut s, 240e-6);
         let e = l1_errors(&s, l, r, 0.7);
         // Star region between the water rarefaction tail (0.376) and the contact (0.816).
         let (p, u) = star_means(&s, 0.42, 0.78);
         println!(
-            "verify: ice water-air {label} N={n} steps {steps}: L1(rho) = {:.3e} kg/m^2, L1(u) = {:.3e}, L1(p) = {:.3e}, star p err {:+.2}%, u err {:+.2}%, water mass drift {:.1e}",
+            "verify: ice water-air {label} N={n} steps {steps} (mean dt / acoustic dt {ratio:.2}): L1(rho) = {:.3e} kg/m^2, L1(u) = {:.3e}, L1(p) = {:.3e}, star p err {:+.2}%, u err {:+.2}%, water mass drift {:.1e}",
             e[0],
             e[1],
             e[2],
@@ -235,6 +242,16 @@ fn water_air_two_materials_converge() {
     let e = water_air_case(&[50, 100, 200, 400], config_second(), "explicit");
     assert!(e.windows(2).all(|w| w[1] < w[0]), "{e:?}");
     assert!(e[3] < 10.0, "L1(rho) at 400 = {}", e[3]);
+}
+
+/// Implicit at its advective step (about 8 acoustic steps in the water): the same four
+/// resolutions with decreasing errors; the bound at 400 is 1.5 times the explicit one (the
+/// water rarefaction is smeared over more cells at that acoustic Courant number).
+#[test]
+fn water_air_two_materials_converge_implicit() {
+    let e = water_air_case(&[50, 100, 200, 400], implicit_config(), "implicit");
+    assert!(e.windows(2).all(|w| w[1] < w[0]), "{e:?}");
+    assert!(e[3] < 15.0, "L1(rho) at 400 = {}", e[3]);
 }
 
 #[test]

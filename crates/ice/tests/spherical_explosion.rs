@@ -4,7 +4,9 @@
 mod common;
 use common::*;
 use grid::{Boundaries, BoundaryKind, Grid};
-use ice::{CellInit, FluidMaterial, Geometry, IceConfig, IceSolver, MaterialInit};
+use ice::{
+    CellInit, FluidMaterial, Geometry, IceConfig, IceSolver, MaterialInit, PressureFormulation,
+};
 
 const R0: f64 = 0.4;
 const T_END: f64 = 0.2;
@@ -48,7 +50,7 @@ fn interpolate(r: &[f64], q: &[f64], x: f64) -> f64 {
 
 /// Runs the octant; returns (L1 density difference to the radial reference over r < 0.95,
 /// normalised by that volume; largest relative asymmetry under axis permutations).
-fn octant(n: usize, reference: &(Vec<f64>, Vec<f64>)) -> (f64, f64) {
+fn octant(n: usize, reference: &(Vec<f64>, Vec<f64>), config: IceConfig) -> (f64, f64) {
     let grid = Grid::new([0.0; 3], [1.0; 3], [n; 3]).unwrap();
     let b = Boundaries {
         lower: [BoundaryKind::Symmetry; 3],
@@ -58,7 +60,7 @@ fn octant(n: usize, reference: &(Vec<f64>, Vec<f64>)) -> (f64, f64) {
         &grid,
         b,
         vec![FluidMaterial::new("gas", ideal(1.4))],
-        config_second(),
+        config,
     )
     .unwrap();
     s.initialize(|x| init((x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt()))
@@ -87,9 +89,34 @@ fn octant(n: usize, reference: &(Vec<f64>, Vec<f64>)) -> (f64, f64) {
 #[test]
 fn spherical_explosion_octant_matches_radial_reference() {
     let reference = radial_reference(1200);
-    let (l1, asym) = octant(20, &reference);
+    let (l1, asym) = octant(20, &reference, config_second());
     println!(
-        "verify: ice spherical explosion octant 20^3: L1(rho) vs 1D radial = {l1:.3e}, axis-permutation asymmetry {asym:.1e}"
+        "verify: ice spherical explosion octant 20^3 explicit: L1(rho) vs 1D radial = {l1:.3e}, axis-permutation asymmetry {asym:.1e}"
+    );
+    assert!(
+        asym < 1e-12,
+        "not symmetric under axis permutation: {asym:e}"
+    );
+    assert!(l1 < 0.03, "L1 vs radial reference {l1}");
+}
+
+fn implicit() -> IceConfig {
+    IceConfig {
+        pressure: PressureFormulation::implicit(),
+        ..config_second()
+    }
+}
+
+/// Implicit at its advective step (about 2 acoustic steps): the same symmetry bound (the
+/// line preconditioner is the average over the three axes, so the solve is symmetric under
+/// their permutation up to round-off) and the same L1 bound against the explicit 1D radial
+/// reference.
+#[test]
+fn spherical_explosion_octant_implicit() {
+    let reference = radial_reference(1200);
+    let (l1, asym) = octant(20, &reference, implicit());
+    println!(
+        "verify: ice spherical explosion octant 20^3 implicit: L1(rho) vs 1D radial = {l1:.3e}, axis-permutation asymmetry {asym:.1e}"
     );
     assert!(
         asym < 1e-12,
@@ -102,14 +129,16 @@ fn spherical_explosion_octant_matches_radial_reference() {
 #[ignore = "full size: cargo xtask verify"]
 fn verify_spherical_explosion() {
     let reference = radial_reference(3600);
-    let mut last = f64::INFINITY;
-    for n in [32, 64] {
-        let (l1, asym) = octant(n, &reference);
-        println!(
-            "verify: ice spherical explosion octant {n}^3: L1(rho) vs 1D radial = {l1:.3e}, axis-permutation asymmetry {asym:.1e}"
-        );
-        assert!(asym < 1e-12 && l1 < last);
-        last = l1;
+    for (config, label) in [(config_second(), "explicit"), (implicit(), "implicit")] {
+        let mut last = f64::INFINITY;
+        for n in [32, 64] {
+            let (l1, asym) = octant(n, &reference, config.clone());
+            println!(
+                "verify: ice spherical explosion octant {n}^3 {label}: L1(rho) vs 1D radial = {l1:.3e}, axis-permutation asymmetry {asym:.1e}"
+            );
+            assert!(asym < 1e-12 && l1 < last);
+            last = l1;
+        }
+        assert!(last < 0.012, "{label}: L1 at 64^3 = {last}");
     }
-    assert!(last < 0.012, "L1 at 64^3 = {last}");
 }
