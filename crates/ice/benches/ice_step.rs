@@ -1,12 +1,15 @@
 //! One Eulerian step at 64^3 and 128^3 with 1 and 3 materials on 1 and 2 threads (explicit),
-//! and the implicit step at 64^3. Throughput is reported in cell-updates per second counted
+//! and the implicit step at 64^3 at its own (advective) step with both preconditioners. Throughput is reported in cell-updates per second counted
 //! per material (cells x materials per step). Memory per cell and the implicit solver's
 //! iterations are printed once per case. Run: `cargo bench -p ice --bench ice_step`.
 
 use constitutive::{Closure, Eos, IdealGas, StiffenedGas};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use grid::{Boundaries, BoundaryKind, Grid};
-use ice::{CellInit, FluidMaterial, IceConfig, IceSolver, MaterialInit, PressureFormulation};
+use ice::{
+    CellInit, FluidMaterial, IceConfig, IceSolver, MaterialInit, PressureFormulation,
+    PressurePreconditioner,
+};
 use std::time::Duration;
 
 fn solver(n: usize, materials: usize, config: IceConfig) -> IceSolver {
@@ -102,34 +105,44 @@ fn bench_explicit(c: &mut Criterion) {
 
 fn bench_implicit(c: &mut Criterion) {
     let n = 64;
-    for threads in [1usize, 2] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        let cfg = IceConfig {
-            pressure: PressureFormulation::implicit(),
-            ..IceConfig::default()
-        };
-        let mut s = pool.install(|| solver(n, 1, cfg));
-        // Ten acoustic steps per implicit step (a low-Mach use of the implicit form).
-        let dt = pool.install(|| s.dt_limits().unwrap()).acoustic * 10.0;
-        let r = pool.install(|| s.step_eulerian(dt).unwrap());
-        eprintln!(
-            "ice implicit {n}^3 at acoustic Courant 4: {} CG iterations per solve (relative residual {:.1e}), {:.0} bytes per cell",
-            r.pressure_iterations,
-            r.pressure_residual,
-            s.memory_per_cell()
-        );
-        let mut g = c.benchmark_group(format!("ice implicit step {n}^3"));
-        g.sample_size(10)
-            .warm_up_time(Duration::from_secs(1))
-            .measurement_time(Duration::from_secs(10));
-        g.throughput(Throughput::Elements((n * n * n) as u64));
-        g.bench_function(format!("1 material, {threads} thread(s)"), |b| {
-            b.iter(|| pool.install(|| s.step_eulerian(dt).unwrap()))
-        });
-        g.finish();
+    for preconditioner in [PressurePreconditioner::Line, PressurePreconditioner::Jacobi] {
+        for threads in [1usize, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let cfg = IceConfig {
+                pressure: PressureFormulation::Implicit {
+                    tolerance: 1e-10,
+                    max_iterations: 5000,
+                    preconditioner,
+                },
+                ..IceConfig::default()
+            };
+            let mut s = pool.install(|| solver(n, 1, cfg));
+            // The implicit formulation's own (advective) step, against the acoustic one.
+            let lim = pool.install(|| s.dt_limits().unwrap());
+            let dt = pool.install(|| s.stable_dt().unwrap());
+            let r = pool.install(|| s.step_eulerian(dt).unwrap());
+            eprintln!(
+                "ice implicit {n}^3 {preconditioner:?}, {threads} thread(s): dt = {dt:.3e} s = {:.1} acoustic steps (acoustic Courant {:.1}): {} CG iterations per solve (relative residual {:.1e}), {:.0} bytes per cell",
+                dt / lim.acoustic,
+                dt / lim.acoustic * s.config().cfl,
+                r.pressure_iterations,
+                r.pressure_residual,
+                s.memory_per_cell()
+            );
+            let mut g = c.benchmark_group(format!("ice implicit step {n}^3"));
+            g.sample_size(10)
+                .warm_up_time(Duration::from_secs(1))
+                .measurement_time(Duration::from_secs(10));
+            g.throughput(Throughput::Elements((n * n * n) as u64));
+            g.bench_function(
+                format!("1 material, {preconditioner:?}, {threads} thread(s)"),
+                |b| b.iter(|| pool.install(|| s.step_eulerian(dt).unwrap())),
+            );
+            g.finish();
+        }
     }
 }
 

@@ -20,13 +20,13 @@ pub enum PressureFormulation {
 }
 
 impl PressureFormulation {
-    /// The implicit formulation with tolerance 1e-10, at most 5000 iterations and the line
-    /// preconditioner.
+    /// The implicit formulation with tolerance 1e-10, at most 5000 iterations and the
+    /// multigrid preconditioner.
     pub fn implicit() -> Self {
         PressureFormulation::Implicit {
             tolerance: 1e-10,
             max_iterations: 5000,
-            preconditioner: PressurePreconditioner::Line,
+            preconditioner: PressurePreconditioner::Multigrid,
         }
     }
 }
@@ -39,6 +39,10 @@ pub enum PressurePreconditioner {
     /// Line block-Jacobi (tridiagonal blocks along the grid lines), averaged over the active
     /// axes: exact in 1D, symmetric under a permutation of the axes.
     Line,
+    /// One symmetric V-cycle of aggregation multigrid (aggregates of 2 x 2 x 2 cells down to
+    /// one cell, red-black Gauss-Seidel smoothing): iterations almost independent of the
+    /// step. The default.
+    Multigrid,
 }
 
 /// Advection scheme (METHOD step 7).

@@ -11,20 +11,33 @@
 //!
 //! Solved with faer's preconditioned conjugate gradients
 //! (`faer::matrix_free::conjugate_gradient`, run with `Par::Seq`, so its reductions are summed
-//! in one fixed order) on the matrix-free stencil [`PressureSystem`] (a `faer` `LinOp`), with
-//! one of two preconditioners written here ([`Preconditioner`], a `faer` `Precond`):
+//! in one fixed order). The system is assembled once per solve into a [`Level`] (per cell the
+//! diagonal and the couplings to the upper neighbours), which is the `faer` `LinOp`; the
+//! preconditioner ([`Preconditioner`], a `faer` `Precond`) is one of
 //! - Jacobi: the inverse diagonal;
 //! - line: the average over the active axes of the block-Jacobi preconditioners whose blocks
 //!   are the grid lines along that axis (each block the tridiagonal part of the matrix on the
 //!   line, factored once per solve by Thomas' algorithm). Exact in 1D (CG stops after one
 //!   iteration); averaging over the axes keeps it symmetric positive definite and invariant
-//!   under a permutation of the axes (a cubic problem stays symmetric).
+//!   under a permutation of the axes;
+//! - multigrid (the default): one symmetric V-cycle of aggregation multigrid. Aggregates of
+//!   2 x 2 x 2 cells (fewer at odd edges and along axes of one cell) down to a single cell;
+//!   piecewise-constant prolongation, restriction its transpose, coarse operators the
+//!   Galerkin products with the couplings between aggregates halved (the operator
+//!   rediscretised on the doubled spacing: the plain Galerkin product of a piecewise-constant
+//!   prolongation is twice too stiff; Braess 1995, "Towards algebraic multigrid for elliptic
+//!   problems of second order", Computing 55); one red-black Gauss-Seidel sweep (red, black)
+//!   before and (black, red) after the coarse correction, so the cycle is a symmetric positive
+//!   definite operator. Its iteration count hardly grows with the acoustic Courant number
+//!   (18 iterations at 64^3 and Courant 40, where Jacobi takes about 400).
 //!
-//! The operator and the preconditioners are applied element-wise (rayon over rows or lines,
-//! every entry computed by one fixed sequence of operations), so the iterates are identical
-//! for every thread count. A failed solve (no convergence within the iteration cap, or a
-//! matrix or preconditioner found not positive definite, reported with a NaN residual) is
-//! [`IceError::PressureSolve`].
+//! At large steps the matrix is dominated by the couplings (`w / (V sum theta kappa / dt^2)` is
+//! the acoustic Courant number squared), so the preconditioner matters. The operator and the
+//! preconditioners are applied element-wise (rayon over rows or lines, every entry computed by
+//! one fixed sequence of operations; the red-black colouring is invariant under a permutation
+//! of the axes), so the iterates are identical for every thread count. A failed solve (no
+//! convergence within the iteration cap, or a matrix or preconditioner found not positive
+//! definite, reported with a NaN residual) is [`IceError::PressureSolve`].
 
 use crate::config::PressurePreconditioner;
 use crate::error::IceError;
@@ -96,6 +109,8 @@ impl PressureSystem<'_> {
         self.face_weight[a][l.face(a, hi)]
     }
 
+    /// The stencil applied directly (the reference of the assembled [`Level`] in the tests).
+    #[cfg(test)]
     fn apply_slice(&self, x: &[f64], y: &mut [f64]) {
         y.par_iter_mut()
             .with_min_len(MIN_LEN)
@@ -146,18 +161,18 @@ fn per_column(out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, f: impl Fn(&[f64], &mu
 
 use faer::reborrow::*;
 
-impl LinOp<f64> for PressureSystem<'_> {
+impl LinOp<f64> for Level {
     fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
         StackReq::EMPTY
     }
     fn nrows(&self) -> usize {
-        self.layout.num_cells()
+        self.len()
     }
     fn ncols(&self) -> usize {
-        self.layout.num_cells()
+        self.len()
     }
     fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _: &mut MemStack) {
-        per_column(out, rhs, |x, y| self.apply_slice(x, y));
+        per_column(out, rhs, |x, y| self.apply_to(x, y));
     }
     fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, s: &mut MemStack) {
         // Real symmetric.
@@ -179,23 +194,28 @@ struct LineFactors {
 
 /// A preconditioner of the pressure system (see the module documentation).
 #[derive(Debug)]
-enum Preconditioner {
+enum Preconditioner<'a> {
     /// Inverse diagonal.
     Jacobi(Vec<f64>),
     /// Average of the line block-Jacobi inverses over the active axes.
     Line(Vec<LineFactors>),
+    /// One aggregation V-cycle: the system's own level, then the coarse ones.
+    Multigrid { fine: &'a Level, coarse: Vec<Level> },
 }
 
-impl Preconditioner {
-    fn new(sys: &PressureSystem<'_>, kind: PressurePreconditioner) -> Self {
+impl<'a> Preconditioner<'a> {
+    fn new(sys: &PressureSystem<'_>, fine: &'a Level, kind: PressurePreconditioner) -> Self {
         let l = sys.layout;
         let n = l.num_cells();
-        let diag: Vec<f64> = (0..n)
-            .into_par_iter()
-            .with_min_len(MIN_LEN)
-            .map(|c| sys.diagonal(c))
-            .collect();
+        let diag = &fine.diag;
         match kind {
+            PressurePreconditioner::Multigrid => {
+                let mut coarse: Vec<Level> = Vec::new();
+                while let Some(next) = coarse.last().unwrap_or(fine).coarsen() {
+                    coarse.push(next);
+                }
+                Preconditioner::Multigrid { fine, coarse }
+            }
             PressurePreconditioner::Jacobi => {
                 Preconditioner::Jacobi(diag.iter().map(|d| 1.0 / d).collect())
             }
@@ -269,6 +289,7 @@ impl Preconditioner {
 
     fn apply_slice(&self, r: &[f64], z: &mut [f64]) {
         match self {
+            Preconditioner::Multigrid { fine, coarse } => v_cycle(fine, coarse, r, z),
             Preconditioner::Jacobi(inv) => {
                 z.par_iter_mut()
                     .with_min_len(MIN_LEN)
@@ -340,7 +361,356 @@ fn line_position(f: &LineFactors, c: usize) -> usize {
     f.position[c]
 }
 
-impl LinOp<f64> for Preconditioner {
+/// One level of the aggregation multigrid: a 7-point system on an `n[0] x n[1] x n[2]` grid
+/// of unknowns, `A x = diag x - sum_a (up_a x_(c + s_a) + up_a(c - s_a) x_(c - s_a))`.
+#[derive(Debug)]
+struct Level {
+    n: [usize; 3],
+    stride: [usize; 3],
+    /// Coupling of each cell to its upper neighbour along each axis (0 at the last cell of a
+    /// line and where either cell is fixed).
+    up: [Vec<f64>; 3],
+    /// The diagonal less the couplings to free neighbours (the mass term, plus the couplings
+    /// to fixed neighbours).
+    extra: Vec<f64>,
+    diag: Vec<f64>,
+    fixed: Vec<bool>,
+}
+
+impl Level {
+    /// The assembled system.
+    fn finest(sys: &PressureSystem<'_>) -> Self {
+        let l = sys.layout;
+        let n = l.num_cells();
+        let diag: Vec<f64> = (0..n)
+            .into_par_iter()
+            .with_min_len(MIN_LEN)
+            .map(|c| sys.diagonal(c))
+            .collect();
+        let mut up: [Vec<f64>; 3] = Default::default();
+        for a in 0..3 {
+            up[a] = if l.n[a] > 1 {
+                (0..n)
+                    .into_par_iter()
+                    .with_min_len(MIN_LEN)
+                    .map(|c| sys.upper_weight(a, c))
+                    .collect()
+            } else {
+                Vec::new()
+            };
+        }
+        let fixed: Vec<bool> = (0..n).map(|c| sys.fixed(c)).collect();
+        // The mass term plus the couplings to fixed neighbours (summed directly: the
+        // difference diag - sum w would cancel at large time steps).
+        let extra: Vec<f64> = (0..n)
+            .into_par_iter()
+            .with_min_len(MIN_LEN)
+            .map(|c| {
+                if fixed[c] {
+                    return 0.0;
+                }
+                let mut e = sys.diag_extra[c];
+                sys.neighbours(c, |nb, w| {
+                    if fixed[nb] {
+                        e += w;
+                    }
+                });
+                e
+            })
+            .collect();
+        Level {
+            n: l.n,
+            stride: l.stride,
+            up,
+            extra,
+            diag,
+            fixed,
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.diag.len()
+    }
+
+    fn coords(&self, c: usize) -> [usize; 3] {
+        [
+            c % self.n[0],
+            (c / self.n[0]) % self.n[1],
+            c / (self.n[0] * self.n[1]),
+        ]
+    }
+
+    /// Calls `f(neighbour, coupling)` for the free neighbours of `c`, axis by axis, lower
+    /// first.
+    #[inline]
+    fn neighbours(&self, c: usize, mut f: impl FnMut(usize, f64)) {
+        let ijk = self.coords(c);
+        for a in 0..3 {
+            if self.n[a] == 1 {
+                continue;
+            }
+            let s = self.stride[a];
+            if ijk[a] > 0 {
+                f(c - s, self.up[a][c - s]);
+            }
+            if ijk[a] + 1 < self.n[a] {
+                f(c + s, self.up[a][c]);
+            }
+        }
+    }
+
+    /// `out[c] = f(c, ijk)` for every cell, in parallel over the rows along x.
+    fn for_rows(&self, out: &mut [f64], f: impl Fn(usize, [usize; 3]) -> f64 + Sync) {
+        let [n0, n1, _] = self.n;
+        out.par_chunks_mut(n0)
+            .with_min_len((MIN_LEN / n0).max(1))
+            .enumerate()
+            .for_each(|(r, row)| {
+                let (j, k) = (r % n1, r / n1);
+                let base = r * n0;
+                for (i, o) in row.iter_mut().enumerate() {
+                    *o = f(base + i, [i, j, k]);
+                }
+            });
+    }
+
+    /// For every row along x (in parallel): `out = sum_nb w x_nb` over the free neighbours of
+    /// each cell, summed axis by axis, lower neighbour first (one fixed order), then
+    /// `f(first cell of the row, [j, k], out row)`.
+    fn with_coupled(
+        &self,
+        x: &[f64],
+        out: &mut [f64],
+        f: impl Fn(usize, [usize; 2], &mut [f64]) + Sync,
+    ) {
+        let [n0, n1, n2] = self.n;
+        let [_, s1, s2] = self.stride;
+        out.par_chunks_mut(n0)
+            .with_min_len((MIN_LEN / n0).max(1))
+            .enumerate()
+            .for_each(|(r, o)| {
+                let (j, k) = (r % n1, r / n1);
+                let base = r * n0;
+                let xr = &x[base..base + n0];
+                o.fill(0.0);
+                if n0 > 1 {
+                    let up = &self.up[0][base..base + n0];
+                    // x-: cell i gets up[i-1] x[i-1]; x+: cell i gets up[i] x[i+1].
+                    o[0] = up[0] * xr[1];
+                    for i in 1..n0 - 1 {
+                        o[i] = up[i - 1] * xr[i - 1] + up[i] * xr[i + 1];
+                    }
+                    o[n0 - 1] = up[n0 - 2] * xr[n0 - 2];
+                }
+                for (a, st, idx, len) in [(1, s1, j, n1), (2, s2, k, n2)] {
+                    if len == 1 {
+                        continue;
+                    }
+                    let up = &self.up[a];
+                    if idx > 0 {
+                        let lo = base - st;
+                        for ((oi, w), xv) in o.iter_mut().zip(&up[lo..lo + n0]).zip(&x[lo..lo + n0])
+                        {
+                            *oi += w * xv;
+                        }
+                    }
+                    if idx + 1 < len {
+                        let hi = base + st;
+                        for ((oi, w), xv) in
+                            o.iter_mut().zip(&up[base..base + n0]).zip(&x[hi..hi + n0])
+                        {
+                            *oi += w * xv;
+                        }
+                    }
+                }
+                f(base, [j, k], o);
+            });
+    }
+
+    /// `y = A x`.
+    fn apply_to(&self, x: &[f64], y: &mut [f64]) {
+        self.with_coupled(x, y, |base, _, o| {
+            let n0 = o.len();
+            for ((oi, d), xv) in o
+                .iter_mut()
+                .zip(&self.diag[base..base + n0])
+                .zip(&x[base..base + n0])
+            {
+                *oi = d * xv - *oi;
+            }
+        });
+    }
+
+    /// Half a red-black Gauss-Seidel sweep: the cells of `colour` ((i + j + k) mod 2) solve
+    /// their row with the neighbours of `x`, the others keep `x`.
+    fn half_sweep(&self, colour: usize, b: &[f64], x: &[f64], out: &mut [f64]) {
+        self.with_coupled(x, out, |base, [j, k], o| {
+            let first = (colour + j + k) % 2;
+            for i in 0..o.len() {
+                let c = base + i;
+                o[i] = if i % 2 == first {
+                    (b[c] + o[i]) / self.diag[c]
+                } else {
+                    x[c]
+                };
+            }
+        });
+    }
+
+    /// The level of aggregates of up to 2 x 2 x 2 cells (None when nothing is left to
+    /// coarsen). Galerkin coarse operator of the piecewise-constant prolongation, with the
+    /// couplings between aggregates halved: that is the operator rediscretised on the
+    /// doubled spacing, where the plain Galerkin one is twice too stiff.
+    fn coarsen(&self) -> Option<Level> {
+        if self.n.iter().all(|&m| m == 1) {
+            return None;
+        }
+        let nc = self.n.map(|m| m.div_ceil(2));
+        let stride = [1, nc[0], nc[0] * nc[1]];
+        let total = nc[0] * nc[1] * nc[2];
+        let children = |ci: usize| -> ([usize; 8], usize) {
+            let ijk = [ci % nc[0], (ci / nc[0]) % nc[1], ci / (nc[0] * nc[1])];
+            let mut out = [0; 8];
+            let mut m = 0;
+            for dk in 0..2 {
+                for dj in 0..2 {
+                    for di in 0..2 {
+                        let f = [2 * ijk[0] + di, 2 * ijk[1] + dj, 2 * ijk[2] + dk];
+                        if f[0] < self.n[0] && f[1] < self.n[1] && f[2] < self.n[2] {
+                            out[m] = f[0] + self.stride[1] * f[1] + self.stride[2] * f[2];
+                            m += 1;
+                        }
+                    }
+                }
+            }
+            (out, m)
+        };
+        let fixed: Vec<bool> = (0..total)
+            .map(|ci| {
+                let (ch, m) = children(ci);
+                ch[..m].iter().all(|&c| self.fixed[c])
+            })
+            .collect();
+        let mut up: [Vec<f64>; 3] = Default::default();
+        for a in 0..3 {
+            if nc[a] == 1 {
+                continue;
+            }
+            up[a] = (0..total)
+                .into_par_iter()
+                .with_min_len(MIN_LEN)
+                .map(|ci| {
+                    let ia = (ci / stride[a]) % nc[a];
+                    if ia + 1 >= nc[a] {
+                        return 0.0;
+                    }
+                    let (ch, m) = children(ci);
+                    let mut w = 0.0;
+                    for &c in &ch[..m] {
+                        // Fine cells on the upper layer of the aggregate along a.
+                        if (c / self.stride[a]) % self.n[a] == 2 * ia + 1 {
+                            w += self.up[a][c];
+                        }
+                    }
+                    0.5 * w
+                })
+                .collect();
+        }
+        let extra: Vec<f64> = (0..total)
+            .into_par_iter()
+            .with_min_len(MIN_LEN)
+            .map(|ci| {
+                let (ch, m) = children(ci);
+                ch[..m]
+                    .iter()
+                    .filter(|&&c| !self.fixed[c])
+                    .map(|&c| self.extra[c])
+                    .sum()
+            })
+            .collect();
+        let mut lev = Level {
+            n: nc,
+            stride,
+            up,
+            extra,
+            diag: Vec::new(),
+            fixed,
+        };
+        lev.diag = (0..total)
+            .into_par_iter()
+            .with_min_len(MIN_LEN)
+            .map(|ci| {
+                if lev.fixed[ci] {
+                    return 1.0;
+                }
+                let mut d = lev.extra[ci];
+                lev.neighbours(ci, |_, w| d += w);
+                d
+            })
+            .collect();
+        Some(lev)
+    }
+}
+
+/// One symmetric V-cycle from zero: red-black Gauss-Seidel (red, black) before the coarse
+/// correction and (black, red) after it, the coarsest level (one cell) solved exactly. It is
+/// a symmetric positive-definite approximation of the inverse (the smoother converges and
+/// the coarse operators are symmetric positive definite).
+fn v_cycle(lev: &Level, coarser: &[Level], b: &[f64], x: &mut [f64]) {
+    let n = lev.len();
+    let Some((coarse, rest)) = coarser.split_first() else {
+        // The coarsest level: a single cell, or cells without couplings.
+        for c in 0..n {
+            x[c] = b[c] / lev.diag[c];
+        }
+        return;
+    };
+    let zero = vec![0.0; n];
+    let mut t = vec![0.0; n];
+    lev.half_sweep(0, b, &zero, &mut t);
+    lev.half_sweep(1, b, &t, x);
+    // The residual, restricted to the aggregates (each sums its children in one order).
+    let mut r = vec![0.0; n];
+    lev.apply_to(x, &mut r);
+    r.par_iter_mut()
+        .with_min_len(MIN_LEN)
+        .zip(b)
+        .for_each(|(ri, bi)| *ri = bi - *ri);
+    let nc = coarse.len();
+    let mut rc = vec![0.0; nc];
+    coarse.for_rows(&mut rc, |ci, ijk| {
+        if coarse.fixed[ci] {
+            return 0.0;
+        }
+        let mut s = 0.0;
+        for dk in 0..2 {
+            for dj in 0..2 {
+                for di in 0..2 {
+                    let f = [2 * ijk[0] + di, 2 * ijk[1] + dj, 2 * ijk[2] + dk];
+                    if f[0] < lev.n[0] && f[1] < lev.n[1] && f[2] < lev.n[2] {
+                        s += r[f[0] + lev.stride[1] * f[1] + lev.stride[2] * f[2]];
+                    }
+                }
+            }
+        }
+        s
+    });
+    let mut xc = vec![0.0; nc];
+    v_cycle(coarse, rest, &rc, &mut xc);
+    // Prolongation (piecewise constant) into t, then the post-smoothing from x + t.
+    lev.for_rows(&mut t, |c, [i, j, k]| {
+        if lev.fixed[c] {
+            x[c]
+        } else {
+            x[c] + xc[i / 2 + coarse.stride[1] * (j / 2) + coarse.stride[2] * (k / 2)]
+        }
+    });
+    lev.half_sweep(1, b, &t, x);
+    lev.half_sweep(0, b, x, &mut t);
+    x.copy_from_slice(&t);
+}
+
+impl LinOp<f64> for Preconditioner<'_> {
     fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
         StackReq::EMPTY
     }
@@ -348,6 +718,7 @@ impl LinOp<f64> for Preconditioner {
         match self {
             Preconditioner::Jacobi(v) => v.len(),
             Preconditioner::Line(axes) => axes.first().map_or(0, |f| f.cells.len()),
+            Preconditioner::Multigrid { fine, .. } => fine.len(),
         }
     }
     fn ncols(&self) -> usize {
@@ -361,7 +732,7 @@ impl LinOp<f64> for Preconditioner {
     }
 }
 
-impl Precond<f64> for Preconditioner {}
+impl Precond<f64> for Preconditioner<'_> {}
 
 /// Solves `A x = b` from `x = 0` to the relative residual `tolerance` (2-norm); returns the
 /// iterations and the final relative residual.
@@ -374,7 +745,8 @@ pub(crate) fn solve_pressure_system(
     max_iterations: usize,
 ) -> Result<(usize, f64), IceError> {
     let n = b.len();
-    let precond = Preconditioner::new(sys, preconditioner);
+    let fine = Level::finest(sys);
+    let precond = Preconditioner::new(sys, &fine, preconditioner);
     // faer 0.24.4 leaves its residual vector uninitialised with `InitialGuessStatus::Zero`:
     // start from an explicit zero instead (one more operator application).
     x.iter_mut().for_each(|v| *v = 0.0);
@@ -385,12 +757,12 @@ pub(crate) fn solve_pressure_system(
         max_iters: max_iterations,
         ..CgParams::default()
     };
-    let mut buf = MemBuffer::new(conjugate_gradient_scratch(&precond, sys, 1, Par::Seq));
+    let mut buf = MemBuffer::new(conjugate_gradient_scratch(&precond, &fine, 1, Par::Seq));
     let mut iterations = 0;
     let result = conjugate_gradient(
         MatMut::from_column_major_slice_mut(x, n, 1),
         &precond,
-        sys,
+        &fine,
         MatRef::from_column_major_slice(b, n, 1),
         params,
         |_| iterations += 1,
@@ -452,7 +824,9 @@ mod tests {
             face_weight: &w,
             diag_extra: &d,
         };
-        let Preconditioner::Line(axes) = Preconditioner::new(&sys, PressurePreconditioner::Line)
+        let fine = Level::finest(&sys);
+        let Preconditioner::Line(axes) =
+            Preconditioner::new(&sys, &fine, PressurePreconditioner::Line)
         else {
             panic!("line preconditioner expected")
         };
@@ -481,7 +855,11 @@ mod tests {
                 .map(|c| if sys.fixed(c) { 0.0 } else { (c as f64).sin() })
                 .collect();
             let mut sols = Vec::new();
-            for kind in [PressurePreconditioner::Jacobi, PressurePreconditioner::Line] {
+            for kind in [
+                PressurePreconditioner::Jacobi,
+                PressurePreconditioner::Line,
+                PressurePreconditioner::Multigrid,
+            ] {
                 let mut x = vec![0.0; nc];
                 let (it, res) = solve_pressure_system(&sys, kind, &b, &mut x, 1e-12, 1000)
                     .unwrap_or_else(|e| panic!("{kind:?} {n:?}: {e}"));
@@ -505,10 +883,9 @@ mod tests {
                 }
                 sols.push(x);
             }
-            let diff = sols[0]
+            let diff = sols[1..]
                 .iter()
-                .zip(&sols[1])
-                .map(|(a, b)| (a - b).abs())
+                .flat_map(|s| s.iter().zip(&sols[0]).map(|(a, b)| (a - b).abs()))
                 .fold(0.0, f64::max);
             let scale = sols[0].iter().map(|a| a.abs()).fold(0.0, f64::max);
             assert!(diff < 1e-9 * scale, "solutions differ by {diff}");

@@ -105,16 +105,17 @@ pub fn orders(errors: &[f64]) -> Vec<f64> {
     errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
 }
 
-/// Runs steps of `stable_dt` to `t_end`; returns the steps and the mean ratio of the step to
-/// the acoustic (explicit) limit of the same state.
-pub fn run_with_dt_ratio(s: &mut IceSolver, t_end: f64) -> (usize, f64) {
-    let (mut steps, mut ratio) = (0usize, 0.0);
+/// Runs steps of `stable_dt` to `t_end`; returns the steps, the mean ratio of the step to
+/// the acoustic (explicit) limit of the same state and the mean pressure-solve iterations.
+pub fn run_with_dt_ratio(s: &mut IceSolver, t_end: f64) -> (usize, f64, f64) {
+    let (mut steps, mut ratio, mut iterations) = (0usize, 0.0, 0usize);
     while s.state.time < t_end * (1.0 - 1e-12) {
         let acoustic = s.dt_limits().unwrap().acoustic;
         let dt = s.stable_dt().unwrap().min(t_end - s.state.time);
-        s.step_eulerian(dt).unwrap();
+        iterations += s.step_eulerian(dt).unwrap().pressure_iterations;
         ratio += dt / acoustic;
         steps += 1;
     }
-    (steps, ratio / steps.max(1) as f64)
+    let k = steps.max(1) as f64;
+    (steps, ratio / k, iterations as f64 / k)
 }

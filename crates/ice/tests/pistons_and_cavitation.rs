@@ -222,13 +222,13 @@ fn water_hammer(
     let exact = exact_riemann::solve(w, RiemannSide { u: -u, ..w }).unwrap();
     let shock_speed = exact.wave_positions(1.0, 0.0)[3];
     let t_end = transits / shock_speed;
-    let (steps, ratio) = run_with_dt_ratio(&mut s, t_end);
+    let (steps, ratio, iters) = run_with_dt_ratio(&mut s, t_end);
     let p = mean_over(&s, 0.1, 0.4, |c| s.pressure(c));
     let rho = mean_over(&s, 0.1, 0.4, |c| s.density(c));
     let ep = (p - exact.p_star) / (exact.p_star - P0);
     let er = (rho - exact.rho_star_left) / (exact.rho_star_left - 1000.0);
     println!(
-        "verify: ice water hammer {label} u={u} N={n} t={t_end:.3e} steps {steps} (mean dt / acoustic dt {ratio:.1}): plateau p - p0 = {:.4e} Pa (exact {:.4e}, acoustic rho c u {:.4e}), error {:+.2}% of the jump, density jump error {:+.2}%",
+        "verify: ice water hammer {label} u={u} N={n} t={t_end:.3e} steps {steps} (mean dt / acoustic dt {ratio:.1}, {iters:.1} CG iterations per step): plateau p - p0 = {:.4e} Pa (exact {:.4e}, acoustic rho c u {:.4e}), error {:+.2}% of the jump, density jump error {:+.2}%",
         p - P0,
         exact.p_star - P0,
         rho_c() * u,

@@ -44,7 +44,7 @@ fn sod_case(cells: &[usize], config: IceConfig, label: &str) -> Vec<f64> {
     let mut errs = Vec::new();
     for &n in cells {
         let mut s = shock_tube(n, 1.0, 0.5, l, r, false, config.clone());
-        let (steps, ratio) = run_with_dt_ratio(&mut s, 0.2);
+        let (steps, ratio, iters) = run_with_dt_ratio(&mut s, 0.2);
         let e = l1_errors(&s, l, r, 0.5);
         errs.push(e[0]);
         // Star region between the rarefaction tail (0.486) and the shock (0.850), away from both.
@@ -54,7 +54,7 @@ fn sod_case(cells: &[usize], config: IceConfig, label: &str) -> Vec<f64> {
             (u - exact.u_star) / exact.u_star,
         );
         println!(
-            "verify: ice sod {label} N={n} steps {steps} (mean dt / acoustic dt {ratio:.2}): L1(rho) = {:.3e}, L1(u) = {:.3e}, L1(p) = {:.3e}, p* err {:+.2}%, u* err {:+.2}%",
+            "verify: ice sod {label} N={n} steps {steps} (mean dt / acoustic dt {ratio:.2}, {iters:.1} CG iterations per step): L1(rho) = {:.3e}, L1(u) = {:.3e}, L1(p) = {:.3e}, p* err {:+.2}%, u* err {:+.2}%",
             e[0],
             e[1],
             e[2],
@@ -210,12 +210,12 @@ fn water_air_case(cells: &[usize], config: IceConfig, label: &str) -> Vec<f64> {
     let mut errs = Vec::new();
     for &n in cells {
         let mut s = shock_tube(n, 1.0, 0.7, l, r, true, config.clone());
-        let (steps, ratio) = run_with_dt_ratio(&mut s, 240e-6);
+        let (steps, ratio, iters) = run_with_dt_ratio(&mut s, 240e-6);
         let e = l1_errors(&s, l, r, 0.7);
         // Star region between the water rarefaction tail (0.376) and the contact (0.816).
         let (p, u) = star_means(&s, 0.42, 0.78);
         println!(
-            "verify: ice water-air {label} N={n} steps {steps} (mean dt / acoustic dt {ratio:.2}): L1(rho) = {:.3e} kg/m^2, L1(u) = {:.3e}, L1(p) = {:.3e}, star p err {:+.2}%, u err {:+.2}%, water mass drift {:.1e}",
+            "verify: ice water-air {label} N={n} steps {steps} (mean dt / acoustic dt {ratio:.2}, {iters:.1} CG iterations per step): L1(rho) = {:.3e} kg/m^2, L1(u) = {:.3e}, L1(p) = {:.3e}, star p err {:+.2}%, u err {:+.2}%, water mass drift {:.1e}",
             e[0],
             e[1],
             e[2],
