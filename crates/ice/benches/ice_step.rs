@@ -105,7 +105,12 @@ fn bench_explicit(c: &mut Criterion) {
 
 fn bench_implicit(c: &mut Criterion) {
     let n = 64;
-    for preconditioner in [PressurePreconditioner::Line, PressurePreconditioner::Jacobi] {
+    let all = [
+        PressurePreconditioner::Multigrid,
+        PressurePreconditioner::Jacobi,
+        PressurePreconditioner::Line,
+    ];
+    for preconditioner in all {
         for threads in [1usize, 2] {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
@@ -132,6 +137,11 @@ fn bench_implicit(c: &mut Criterion) {
                 r.pressure_residual,
                 s.memory_per_cell()
             );
+            // The line preconditioner is for 1D (exact there); in 3D its iterations are printed
+            // but its steps (several seconds) are not timed.
+            if preconditioner == PressurePreconditioner::Line {
+                continue;
+            }
             let mut g = c.benchmark_group(format!("ice implicit step {n}^3"));
             g.sample_size(10)
                 .warm_up_time(Duration::from_secs(1))

@@ -106,8 +106,8 @@ fn verify_sod() {
         ..config_second()
     };
     sod_case(&[100, 200, 400, 800], cfg, "explicit 1st order");
-    let cfg = implicit_config();
-    sod_case(&[100, 200, 400, 800], cfg, "implicit");
+    let e = sod_case(&[100, 200, 400, 800], implicit_config(), "implicit");
+    assert!(e.windows(2).all(|w| w[1] < w[0]), "{e:?}");
 }
 
 /// Toro (2009) Table 4.1 tests 1-5 on [0, 1], diaphragm 0.5.
@@ -257,7 +257,8 @@ fn water_air_two_materials_converge_implicit() {
 #[test]
 #[ignore = "full size: cargo xtask verify"]
 fn verify_water_air() {
-    water_air_case(&[100, 200, 400, 800, 1600], config_second(), "explicit");
-    let cfg = implicit_config();
-    water_air_case(&[100, 200, 400, 800], cfg, "implicit");
+    let e = water_air_case(&[100, 200, 400, 800, 1600], config_second(), "explicit");
+    assert!(e.windows(2).all(|w| w[1] < w[0]), "{e:?}");
+    let e = water_air_case(&[100, 200, 400, 800], implicit_config(), "implicit");
+    assert!(e.windows(2).all(|w| w[1] < w[0]), "{e:?}");
 }
