@@ -11,9 +11,9 @@
 //!
 //! Solved with faer's preconditioned conjugate gradients
 //! (`faer::matrix_free::conjugate_gradient`, run with `Par::Seq`, so its reductions are summed
-//! in one fixed order). The system is assembled once per solve into a [`Level`] (per cell the
+//! in one fixed order). The system is assembled once per solve into a `Level` (per cell the
 //! diagonal and the couplings to the upper neighbours), which is the `faer` `LinOp`; the
-//! preconditioner ([`Preconditioner`], a `faer` `Precond`) is one of
+//! preconditioner (a `faer` `Precond`, chosen by [`crate::PressurePreconditioner`]) is one of
 //! - Jacobi: the inverse diagonal;
 //! - line: the average over the active axes of the block-Jacobi preconditioners whose blocks
 //!   are the grid lines along that axis (each block the tridiagonal part of the matrix on the
@@ -47,12 +47,13 @@ use faer::matrix_free::conjugate_gradient::{
     CgError, CgParams, conjugate_gradient, conjugate_gradient_scratch,
 };
 use faer::matrix_free::{InitialGuessStatus, LinOp, Precond};
+use faer::reborrow::*;
 use faer::{MatMut, MatRef, Par};
 use rayon::prelude::*;
 
 const MIN_LEN: usize = 512;
 
-/// The matrix, matrix-free.
+/// The system as the step hands it over: face weights and the mass term per cell.
 #[derive(Debug)]
 pub(crate) struct PressureSystem<'a> {
     pub layout: &'a Layout,
@@ -159,8 +160,6 @@ fn per_column(out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, f: impl Fn(&[f64], &mu
     }
 }
 
-use faer::reborrow::*;
-
 impl LinOp<f64> for Level {
     fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
         StackReq::EMPTY
@@ -232,7 +231,6 @@ impl<'a> Preconditioner<'a> {
                         1 => (0, 2),
                         _ => (0, 1),
                     };
-                    let lines = n / len;
                     let mut cells = vec![0; n];
                     cells
                         .par_chunks_mut(len)
@@ -269,7 +267,6 @@ impl<'a> Preconditioner<'a> {
                                 ip[t] = 1.0 / pivot;
                             }
                         });
-                    debug_assert_eq!(lines * len, n);
                     let mut position = vec![0; n];
                     for (pos, &cell) in cells.iter().enumerate() {
                         position[cell] = pos;
