@@ -50,6 +50,7 @@ use faer::matrix_free::{InitialGuessStatus, LinOp, Precond};
 use faer::reborrow::*;
 use faer::{MatMut, MatRef, Par};
 use rayon::prelude::*;
+use std::sync::Mutex;
 
 const MIN_LEN: usize = 512;
 
@@ -199,7 +200,12 @@ enum Preconditioner<'a> {
     /// Average of the line block-Jacobi inverses over the active axes.
     Line(Vec<LineFactors>),
     /// One aggregation V-cycle: the system's own level, then the coarse ones.
-    Multigrid { fine: &'a Level, coarse: Vec<Level> },
+    Multigrid {
+        fine: &'a Level,
+        coarse: Vec<Level>,
+        /// Work vectors per level (finest first), reused by every application.
+        work: Mutex<Vec<Work>>,
+    },
 }
 
 impl<'a> Preconditioner<'a> {
@@ -213,7 +219,21 @@ impl<'a> Preconditioner<'a> {
                 while let Some(next) = coarse.last().unwrap_or(fine).coarsen() {
                     coarse.push(next);
                 }
-                Preconditioner::Multigrid { fine, coarse }
+                let mut work = Vec::new();
+                let mut size = fine.len();
+                for c in &coarse {
+                    work.push(Work {
+                        t: vec![0.0; size],
+                        bc: vec![0.0; c.len()],
+                        xc: vec![0.0; c.len()],
+                    });
+                    size = c.len();
+                }
+                Preconditioner::Multigrid {
+                    fine,
+                    coarse,
+                    work: Mutex::new(work),
+                }
             }
             PressurePreconditioner::Jacobi => {
                 Preconditioner::Jacobi(diag.iter().map(|d| 1.0 / d).collect())
@@ -286,7 +306,12 @@ impl<'a> Preconditioner<'a> {
 
     fn apply_slice(&self, r: &[f64], z: &mut [f64]) {
         match self {
-            Preconditioner::Multigrid { fine, coarse } => v_cycle(fine, coarse, r, z),
+            Preconditioner::Multigrid { fine, coarse, work } => {
+                // Only this solve uses the preconditioner; a poisoned lock still holds
+                // valid work vectors (they are overwritten before use).
+                let mut work = work.lock().unwrap_or_else(|e| e.into_inner());
+                v_cycle(fine, coarse, &mut work, r, z);
+            }
             Preconditioner::Jacobi(inv) => {
                 z.par_iter_mut()
                     .with_min_len(MIN_LEN)
@@ -653,29 +678,37 @@ impl Level {
 /// correction and (black, red) after it, the coarsest level (one cell) solved exactly. It is
 /// a symmetric positive-definite approximation of the inverse (the smoother converges and
 /// the coarse operators are symmetric positive definite).
-fn v_cycle(lev: &Level, coarser: &[Level], b: &[f64], x: &mut [f64]) {
+fn v_cycle(lev: &Level, coarser: &[Level], work: &mut [Work], b: &[f64], x: &mut [f64]) {
     let n = lev.len();
-    let Some((coarse, rest)) = coarser.split_first() else {
+    let (Some((coarse, rest)), Some((w, work_rest))) =
+        (coarser.split_first(), work.split_first_mut())
+    else {
         // The coarsest level: a single cell, or cells without couplings.
         for c in 0..n {
             x[c] = b[c] / lev.diag[c];
         }
         return;
     };
-    let zero = vec![0.0; n];
-    let mut t = vec![0.0; n];
-    lev.half_sweep(0, b, &zero, &mut t);
-    lev.half_sweep(1, b, &t, x);
-    // The residual, restricted to the aggregates (each sums its children in one order).
-    let mut r = vec![0.0; n];
-    lev.apply_to(x, &mut r);
-    r.par_iter_mut()
-        .with_min_len(MIN_LEN)
-        .zip(b)
-        .for_each(|(ri, bi)| *ri = bi - *ri);
-    let nc = coarse.len();
-    let mut rc = vec![0.0; nc];
-    coarse.for_rows(&mut rc, |ci, ijk| {
+    let Work { t, bc, xc } = w;
+    // Pre-smoothing from zero: the red half-sweep is b / diag on red cells.
+    lev.for_rows(t, |c, [i, j, k]| {
+        if (i + j + k) % 2 == 0 {
+            b[c] / lev.diag[c]
+        } else {
+            0.0
+        }
+    });
+    lev.half_sweep(1, b, t, x);
+    // The residual b - A x into t, restricted to the aggregates (each sums its children in
+    // one order).
+    lev.with_coupled(x, t, |base, _, o| {
+        for (i, oi) in o.iter_mut().enumerate() {
+            let c = base + i;
+            *oi = b[c] - (lev.diag[c] * x[c] - *oi);
+        }
+    });
+    let r = &*t;
+    coarse.for_rows(bc, |ci, ijk| {
         if coarse.fixed[ci] {
             return 0.0;
         }
@@ -692,19 +725,33 @@ fn v_cycle(lev: &Level, coarser: &[Level], b: &[f64], x: &mut [f64]) {
         }
         s
     });
-    let mut xc = vec![0.0; nc];
-    v_cycle(coarse, rest, &rc, &mut xc);
-    // Prolongation (piecewise constant) into t, then the post-smoothing from x + t.
-    lev.for_rows(&mut t, |c, [i, j, k]| {
-        if lev.fixed[c] {
-            x[c]
-        } else {
-            x[c] + xc[i / 2 + coarse.stride[1] * (j / 2) + coarse.stride[2] * (k / 2)]
-        }
-    });
-    lev.half_sweep(1, b, &t, x);
-    lev.half_sweep(0, b, x, &mut t);
-    x.copy_from_slice(&t);
+    v_cycle(coarse, rest, work_rest, bc, xc);
+    // Prolongation (piecewise constant), then the post-smoothing (black, red).
+    let [n0, n1, _] = lev.n;
+    x.par_chunks_mut(n0)
+        .with_min_len((MIN_LEN / n0).max(1))
+        .enumerate()
+        .for_each(|(row, xr)| {
+            let (j, k) = (row % n1, row / n1);
+            let base = row * n0;
+            let cbase = coarse.stride[1] * (j / 2) + coarse.stride[2] * (k / 2);
+            for (i, xv) in xr.iter_mut().enumerate() {
+                if !lev.fixed[base + i] {
+                    *xv += xc[cbase + i / 2];
+                }
+            }
+        });
+    lev.half_sweep(1, b, x, t);
+    lev.half_sweep(0, b, t, x);
+}
+
+/// Work vectors of one level of the V-cycle: a fine-level vector and the right-hand side and
+/// solution of the next coarser level.
+#[derive(Debug)]
+struct Work {
+    t: Vec<f64>,
+    bc: Vec<f64>,
+    xc: Vec<f64>,
 }
 
 impl LinOp<f64> for Preconditioner<'_> {
