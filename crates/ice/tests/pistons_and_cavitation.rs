@@ -171,9 +171,9 @@ fn coupled_rigid_slab_pushes_water_like_a_piston() {
     );
     // The implicit formulation with a user maximum step of about 2.5 acoustic steps
     // (0.4 dx / c = 1.2e-6 s): the whole run (1.2e-4 s) is shorter than one advective step
-    // (0.4 dx / 10 m/s = 2e-4 s), and the slab's kinematics, imposed once per step, displace
-    // u dt of water per step through the equilibration, which the coupling layer's own time
-    // step bounds.
+    // (0.4 dx / 10 m/s = 2e-4 s), and, as in the water hammer, the fronts need many steps to
+    // leave a plateau behind. Measured p - p0 ahead: -0.4% of exact at 2.5, -1.3% at 5, -2.5%
+    // at 10 and at 40, -31% at 80 acoustic steps per step (1.5 steps in the run).
     let imp = IceConfig {
         thermal: false,
         pressure: PressureFormulation::implicit(),
