@@ -440,7 +440,7 @@ fn cavitation_opens_and_collapses() {
     cavitation_case(100, PressureFormulation::Explicit, "explicit");
 }
 
-/// The same bounds at the advective step (the 100 m/s flow makes it about 7 acoustic steps).
+/// The same bounds at the advective step.
 #[test]
 fn cavitation_opens_and_collapses_implicit() {
     cavitation_case(100, PressureFormulation::implicit(), "implicit");

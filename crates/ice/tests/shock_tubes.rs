@@ -6,7 +6,7 @@ use ice::{IceConfig, IceSolver, PressureFormulation};
 
 /// Implicit pressure at its own (advective) step. Shock tubes have no slow advective scale:
 /// behind the waves the flow speed is a fraction of the sound speed, so the step is about
-/// 1.5 to 8 acoustic steps (printed per case). The implicit step smears the acoustic waves
+/// 1.3 to 5 acoustic steps (printed per case). The implicit step smears the acoustic waves
 /// over more cells than the explicit one (its acoustic damping grows with the acoustic
 /// Courant number), so the L1 bounds are looser than explicit where stated.
 fn implicit_config() -> IceConfig {
@@ -86,10 +86,14 @@ fn sod_explicit_converges_and_star_state_within_one_percent() {
     assert!(orders(&errs).iter().all(|o| *o > 0.6));
 }
 
+/// The same at the implicit formulation's step (about 2 acoustic steps): the star state
+/// bound is the same, the L1 bound 6e-3 instead of 5e-3 (measured 4.9e-3 against 3.6e-3: the
+/// waves are smeared over more cells), the same order bound.
 #[test]
 fn sod_implicit_converges_and_star_state_within_one_percent() {
     let errs = sod_case(&[100, 200, 400], implicit_config(), "implicit");
     assert!(errs[2] < 6e-3, "L1(rho) at 400 = {}", errs[2]);
+    assert!(orders(&errs).iter().all(|o| *o > 0.6));
 }
 
 #[test]
@@ -244,7 +248,7 @@ fn water_air_two_materials_converge() {
     assert!(e[3] < 10.0, "L1(rho) at 400 = {}", e[3]);
 }
 
-/// Implicit at its advective step (about 8 acoustic steps in the water): the same four
+/// Implicit at its advective step (about 4.5 acoustic steps): the same four
 /// resolutions with decreasing errors; the bound at 400 is 1.5 times the explicit one (the
 /// water rarefaction is smeared over more cells at that acoustic Courant number).
 #[test]

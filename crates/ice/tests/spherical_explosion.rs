@@ -107,10 +107,10 @@ fn implicit() -> IceConfig {
     }
 }
 
-/// Implicit at its advective step (about 2 acoustic steps): the same symmetry bound (the
-/// line preconditioner is the average over the three axes, so the solve is symmetric under
-/// their permutation up to round-off) and the same L1 bound against the explicit 1D radial
-/// reference.
+/// Implicit at its advective step: the same symmetry bound (the multigrid preconditioner's
+/// red-black colouring and 2 x 2 x 2 aggregates are invariant under a permutation of the
+/// axes, so the solve is symmetric up to round-off) and the same L1 bound against the
+/// explicit 1D radial reference.
 #[test]
 fn spherical_explosion_octant_implicit() {
     let reference = radial_reference(1200);
