@@ -1124,7 +1124,9 @@ pub fn solid_volume_fractions(
 /// a trace of liquid (the trace alone cannot fill the cell). This estimate takes each fluid's
 /// sound speed at its carried density `m / V` (and specific energy when thermal) and the
 /// fluid velocities: `cfl / max_c sum_a (|u_a| + c) / dx_a` (acoustic, explicit pressure) or
-/// `cfl / max_c sum_a |u_a| / dx_a` capped at 100 acoustic steps (implicit), as the solver's own.
+/// `cfl / max_c sum_a |u_a| / dx_a` (implicit). The solver's own implicit limit also counts
+/// the acceleration within the step; this adapter does not, so it caps the implicit step at
+/// 100 acoustic steps instead; both obey the configuration's `max_dt`.
 fn coupled_ice_limit(ice: &IceSolver) -> Result<f64, CouplingError> {
     let nm = ice.num_materials();
     let st = &ice.state;
@@ -1178,5 +1180,6 @@ fn coupled_ice_limit(ice: &IceSolver) -> Result<f64, CouplingError> {
     Ok(match ice.config().pressure {
         PressureFormulation::Explicit => acoustic,
         PressureFormulation::Implicit { .. } => advective.min(100.0 * acoustic),
-    })
+    }
+    .min(ice.config().max_dt))
 }
