@@ -11,9 +11,10 @@
 //!   Sulsky & Schreyer (1996) CMAME 139:409; Bardenhagen (2002) J. Comput. Phys. 180:383
 //!   (energy conservation of the orders) — [`solid_body`];
 //! - FLIP transfers with an optional PIC blend: Brackbill & Ruppel (1986) JCP 65:314;
-//! - cell-averaged dilatation against volumetric locking (mean dilatation / B-bar:
-//!   Nagtegaal, Parks & Rice 1974, Hughes 1980; cell-based F-bar MPM: Coombs et al. 2018
-//!   Comput. Geotech. 97:54) and a minimum-mass rule for the USL velocity gradient at
+//! - cell-averaged dilatation against volumetric locking, with the cell-mean pressure in the
+//!   internal force as its work-conjugate (mean dilatation / B-bar: Nagtegaal, Parks & Rice
+//!   1974, Hughes 1980; cell-based F-bar MPM: Coombs et al. 2018 Comput. Geotech. 97:54)
+//!   and a minimum-mass rule for the USL velocity gradient at
 //!   vertices that a point has only just reached — [`solid_body::Dilatation`],
 //!   [`SolidSettings::small_mass_fraction`];
 //! - Dienes rotation of the stress: Dienes (1979) Acta Mech. 32:217; Hughes & Winget

@@ -100,7 +100,11 @@ pub enum Dilatation {
     #[default]
     PerPoint,
     /// `L <- L + (tr_c - tr L) I / 3`, `tr_c` the volume-weighted mean `tr L` of the points
-    /// in the point's cell (summed in point order: independent of the thread count).
+    /// in the point's cell (summed in point order: independent of the thread count); and,
+    /// its work-conjugate, the internal force from the stress with each point's mean stress
+    /// replaced by the volume-weighted mean of its cell (the B-bar pairing, Hughes 1980), so
+    /// that the averaging does not feed energy into the relative motion of the points of a
+    /// cell that carry different pressures.
     CellAverage,
 }
 
@@ -158,6 +162,8 @@ pub struct SolidBody<M: StressUpdate> {
     gather_vertex: Vec<GatherVertex>,
     gather_pairs: Vec<[[f64; 2]; 9]>,
     start_positions: Vec<Vec3>,
+    force_pressure: Vec<f64>,
+    point_cell: Vec<Option<usize>>,
     field_buffers: Vec<Vec<PairRecord<8>>>,
     field_out: Vec<[f64; 8]>,
     steps: usize,
@@ -532,6 +538,8 @@ impl<M: StressUpdate> SolidBody<M> {
             gather_vertex: Vec::new(),
             gather_pairs: Vec::new(),
             start_positions: Vec::new(),
+            force_pressure: Vec::new(),
+            point_cell: Vec::new(),
             field_buffers: Vec::new(),
             field_out: Vec::new(),
             steps: 0,
@@ -605,16 +613,75 @@ impl<M: StressUpdate> SolidBody<M> {
         }
         self.partition.bin(&self.lat, &self.points.position);
         let with_force = self.settings.order != UpdateOrder::Usf;
-        self.deposit(with_force, pressure);
+        let averaged = self.settings.dilatation == Dilatation::CellAverage;
+        let mut shifted = std::mem::take(&mut self.force_pressure);
+        if with_force && averaged {
+            self.cell_mean_pressure(pressure, &mut shifted);
+            self.deposit(with_force, Some(&shifted));
+        } else {
+            self.deposit(with_force, pressure);
+        }
         self.set_velocity_from_momentum();
         if self.settings.order == UpdateOrder::Usf {
             self.update_stress_from_vertex_velocity(dt, false)?;
-            self.deposit_force(pressure);
+            if averaged {
+                self.cell_mean_pressure(pressure, &mut shifted);
+                self.deposit_force(Some(&shifted));
+            } else {
+                self.deposit_force(pressure);
+            }
         }
+        self.force_pressure = shifted;
         for f in self.field.external_force.iter_mut() {
             *f = [0.0; 3];
         }
         Ok(())
+    }
+
+    /// [`Dilatation::CellAverage`]: the per-point pressure `out` that, added to a point's
+    /// stress (and to the optional `pressure`), replaces its mean stress in the internal
+    /// force by the volume-weighted mean of its cell's points (summed in point order). The
+    /// force is then the work-conjugate of the cell-averaged rate of deformation (the
+    /// B-bar pairing of Hughes 1980): `sum V sigma_f : L = sum V sigma : d_bar`, so the
+    /// averaging neither creates nor destroys energy. With the point's own mean stress the
+    /// two differ by `sum V (p_p - p_cell)(tr L_p - tr_cell)`, which does not vanish when
+    /// points of one cell carry different pressures (points that came from other cells) and
+    /// can feed energy into the points' relative motion.
+    fn cell_mean_pressure(&mut self, pressure: Option<&[f64]>, out: &mut Vec<f64>) {
+        let lat = self.lat;
+        let pts = &self.points;
+        let np = pts.len();
+        let mean = |p: usize| {
+            let s = &pts.stress[p];
+            (s[0] + s[1] + s[2]) / 3.0 + pressure.map_or(0.0, |pr| pr[p])
+        };
+        let ncell = lat.cells[0] * lat.cells[1] * lat.cells[2];
+        self.cell_dilatation.clear();
+        self.cell_dilatation.resize(ncell, [0.0; 2]);
+        out.clear();
+        out.resize(np, 0.0);
+        let mut cell_of = std::mem::take(&mut self.point_cell);
+        cell_of.clear();
+        for p in 0..np {
+            let c = lat.cell_of(pts.position[p]);
+            if let Some(c) = c {
+                let acc = &mut self.cell_dilatation[c];
+                acc[0] += pts.volume[p] * mean(p);
+                acc[1] += pts.volume[p];
+            }
+            cell_of.push(c);
+        }
+        for p in 0..np {
+            let own = pressure.map_or(0.0, |pr| pr[p]);
+            out[p] = match cell_of[p] {
+                Some(c) => {
+                    let [sm, vol] = self.cell_dilatation[c];
+                    own + (sm / vol - mean(p))
+                }
+                None => own,
+            };
+        }
+        self.point_cell = cell_of;
     }
 
     fn deposit(&mut self, with_force: bool, pressure: Option<&[f64]>) {
