@@ -171,8 +171,8 @@ struct Scratch {
     spec: Vec<f64>,
     /// Advective face fluxes per axis, `[(f * N + k) * 6 + j]`.
     adv_flux: [Vec<f64>; 3],
-    /// Volume of all Lagrangian materials crossing each face during the step (per axis), when
-    /// every one of them gives it; empty otherwise.
+    /// Volume of each Lagrangian material crossing each face during the step, per axis
+    /// `[f * ns + q]`, when every one of them gives it; empty otherwise.
     solid_face_flux: [Vec<f64>; 3],
 }
 
@@ -644,10 +644,11 @@ impl IceSolver {
         for a in 0..3 {
             s.solid_face_flux[a].clear();
             if all_fluxes {
-                s.solid_face_flux[a].resize(self.layout.nfaces[a], 0.0);
-                for m in solids {
-                    for (t, x) in s.solid_face_flux[a].iter_mut().zip(&m.face_volume_flux[a]) {
-                        *t += x;
+                let nf = self.layout.nfaces[a];
+                s.solid_face_flux[a].resize(nf * ns, 0.0);
+                for (q, m) in solids.iter().enumerate() {
+                    for (f, x) in m.face_volume_flux[a].iter().enumerate() {
+                        s.solid_face_flux[a][f * ns + q] = *x;
                     }
                 }
             }
@@ -1779,7 +1780,17 @@ impl IceSolver {
                     // crossing volume fills; the fluids share the rest in the donor's
                     // proportions (the donor's own solid fraction is taken out).
                     let face_volume = w * area * dt;
-                    let phi = (solid_flux[f] / face_volume).clamp(0.0, 1.0);
+                    // Each material's share of the face: its crossing volume over what its own
+                    // face velocity sweeps.
+                    let ns = nmt - nm;
+                    let mut phi = 0.0;
+                    for q in 0..ns {
+                        let sweep = uf[f * nmt + nm + q] * area * dt;
+                        if sweep != 0.0 {
+                            phi += (solid_flux[f * ns + q] / sweep).clamp(0.0, 1.0);
+                        }
+                    }
+                    let phi = phi.min(1.0);
                     let solid_in_donor: f64 = (nm..nmt).map(|q| s.theta[dk * nmt + q]).sum::<f64>();
                     if solid_in_donor < 1.0 - 1e-12 {
                         th *= (1.0 - phi) / (1.0 - solid_in_donor);
@@ -1822,6 +1833,12 @@ impl IceSolver {
                         face_flux(a, [i, j, kk], out);
                     }
                 });
+        }
+        if !s.solid_face_flux[0].is_empty()
+            || !s.solid_face_flux[1].is_empty()
+            || !s.solid_face_flux[2].is_empty()
+        {
+            limit_outflow(l, nm, nmt, mass_all, adv_flux);
         }
         let adv_flux: &[Vec<f64>; 3] = adv_flux;
         let energy_chunk = if thermal { nm } else { 1 };
@@ -1963,6 +1980,67 @@ impl IceSolver {
             }
         }
         Ok(())
+    }
+}
+
+/// Scales the face fluxes leaving a cell so that no fluid leaves with more mass than the cell
+/// holds (a trace of fluid next to a Lagrangian material can be asked for more through several
+/// faces at once). Each face has one donor per fluid, so the scaling is per donor and the same
+/// for every thread count. Fluxes of one face: `[(f * nm + k) * 6 + j]`, `j = 0` the mass.
+fn limit_outflow(
+    l: &Layout,
+    nm: usize,
+    nmt: usize,
+    mass_all: &[f64],
+    adv_flux: &mut [Vec<f64>; 3],
+) {
+    let n = l.num_cells();
+    let factor: Vec<f64> = (0..n * nm)
+        .into_par_iter()
+        .with_min_len(MIN_LEN)
+        .map(|ck| {
+            let (c, k) = (ck / nm, ck % nm);
+            let ijk = l.coords(c);
+            let mut out = 0.0;
+            for a in 0..3 {
+                if !l.active[a] {
+                    continue;
+                }
+                let lo = l.face(a, ijk);
+                let hi = lo + l.face_stride(a);
+                out += (-adv_flux[a][(lo * nm + k) * 6]).max(0.0);
+                out += adv_flux[a][(hi * nm + k) * 6].max(0.0);
+            }
+            let held = mass_all[c * nmt + k];
+            if out > held && out > 0.0 {
+                held / out
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    for a in 0..3 {
+        if !l.active[a] {
+            continue;
+        }
+        adv_flux[a]
+            .par_chunks_mut(nm * 6)
+            .with_min_len(MIN_LEN)
+            .enumerate()
+            .for_each(|(f, q)| {
+                let ijk = l.face_coords(a, f);
+                let (left, right) = l.face_cells(a, ijk);
+                for k in 0..nm {
+                    let m = q[k * 6];
+                    let donor = if m > 0.0 { left } else { right };
+                    if let Some(dc) = donor {
+                        let s = factor[dc * nm + k];
+                        if s < 1.0 {
+                            q[k * 6..k * 6 + 6].iter_mut().for_each(|x| *x *= s);
+                        }
+                    }
+                }
+            });
     }
 }
 
