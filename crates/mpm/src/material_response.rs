@@ -181,7 +181,7 @@ impl IsotropicSolid {
 }
 
 impl StressUpdate for IsotropicSolid {
-    #[inline]
+    #[inline(always)]
     fn update(
         &self,
         s: &mut Sym3,
