@@ -192,6 +192,25 @@ pub struct IceSolver {
     scratch: Scratch,
 }
 
+/// The micro-densities a face sees on its two sides. A Lagrangian material absent from one
+/// side has only a placeholder micro-density there; the present side's value stands for both.
+#[inline]
+fn lagrangian_face_densities(
+    lagrangian: bool,
+    m_left: f64,
+    m_right: f64,
+    rho_left: f64,
+    rho_right: f64,
+) -> (f64, f64) {
+    if !lagrangian || (m_left > 0.0) == (m_right > 0.0) {
+        (rho_left, rho_right)
+    } else if m_left > 0.0 {
+        (rho_left, rho_left)
+    } else {
+        (rho_right, rho_right)
+    }
+}
+
 fn van_leer(a: f64, b: f64) -> f64 {
     if a * b > 0.0 {
         2.0 * a * b / (a + b)
@@ -972,6 +991,7 @@ impl IceSolver {
 
     /// Face velocities per material (METHOD 5a.2) and the face volume fluxes.
     fn face_velocities(&mut self, dt: f64) {
+        let nm = self.materials.len();
         let l = &self.layout;
         let s = &mut self.scratch;
         let nmt = s.nmt;
@@ -1034,7 +1054,11 @@ impl IceSolver {
                                 0.0
                             };
                             // Harmonic mean of the specific volumes, 2 / (rho0_l + rho0_r).
-                            let vhk = 2.0 / (rho0[il] + rho0[ir]);
+                            // A Lagrangian material absent on one side (its micro-density
+                            // there is a placeholder) takes the present side's alone.
+                            let (rl0, rr0) =
+                                lagrangian_face_densities(k >= nm, ml, mr, rho0[il], rho0[ir]);
+                            let vhk = 2.0 / (rl0 + rr0);
                             if implicit {
                                 vhc[k] = vhk;
                             }
@@ -1051,7 +1075,14 @@ impl IceSolver {
                             for k in 0..nmt {
                                 let (il, ir) = (lc * nmt + k, rc * nmt + k);
                                 wth[k] = 0.5 * (theta[il] + theta[ir]);
-                                wrho[k] = 0.5 * (rho0[il] + rho0[ir]);
+                                let (rl0, rr0) = lagrangian_face_densities(
+                                    k >= nm,
+                                    mass_all[il],
+                                    mass_all[ir],
+                                    rho0[il],
+                                    rho0[ir],
+                                );
+                                wrho[k] = 0.5 * (rl0 + rr0);
                                 u3[k][0] = u[k];
                             }
                             exchange_velocities(
