@@ -7,9 +7,10 @@
 //! layer, on the scene format or on output.
 //!
 //! Models and algorithms, with their references:
-//! - explicit MPM, USF / USL / MUSL orders: Sulsky, Chen & Schreyer (1994) CMAME 118:179;
-//!   Sulsky & Schreyer (1996) CMAME 139:409; Bardenhagen (2002) J. Comput. Phys. 180:383
-//!   (energy conservation of the orders) — [`solid_body`];
+//! - explicit MPM, USF / USL / MUSL orders: Sulsky, Chen & Schreyer (1994) CMAME 118:179
+//!   (MUSL re-projects the updated momenta with the step's shape functions and vertex
+//!   masses); Sulsky & Schreyer (1996) CMAME 139:409; Bardenhagen (2002) J. Comput. Phys.
+//!   180:383 (energy conservation of the orders) — [`solid_body`];
 //! - FLIP transfers with an optional PIC blend: Brackbill & Ruppel (1986) JCP 65:314;
 //! - cell-averaged dilatation against volumetric locking, with the cell-mean pressure in the
 //!   internal force as its work-conjugate (mean dilatation / B-bar: Nagtegaal, Parks & Rice
@@ -29,7 +30,9 @@
 //!   restated in the project's design — [`plate_kinematics`], [`thickness_integration`];
 //! - J2 radial return: Simo & Hughes (1998) box 3.2; Johnson & Cook (1983) flow stress —
 //!   [`material_response`];
-//! - deterministic parallel point-to-vertex transfer by slabs — [`parallel_deposit`].
+//! - deterministic parallel point-to-vertex transfer by slabs (for S1 into records of a
+//!   vertex and its +x neighbour, so a point adds to a row's two vertices with packed
+//!   arithmetic) — [`parallel_deposit`].
 //!
 //! ## Use from a coupling layer
 //!
