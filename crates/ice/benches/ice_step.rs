@@ -84,9 +84,13 @@ fn bench_explicit(c: &mut Criterion) {
                 let mut s = pool.install(|| solver(n, materials, IceConfig::default()));
                 let dt = pool.install(|| s.stable_dt().unwrap()) * 0.5;
                 pool.install(|| s.step_eulerian(dt).unwrap());
+                // Bytes moved per cell-update: at least every byte of the state and work
+                // arrays read once and written once per step; the implied bandwidth is that
+                // times criterion's throughput / materials, against the machine's 94 GB/s.
                 eprintln!(
-                    "ice explicit {n}^3, {materials} material(s): {:.0} bytes per cell",
-                    s.memory_per_cell()
+                    "ice explicit {n}^3, {materials} material(s): {:.0} bytes per cell, >= {:.0} bytes moved per cell-update",
+                    s.memory_per_cell(),
+                    2.0 * s.memory_per_cell()
                 );
                 let mut g = c.benchmark_group(format!("ice explicit step {n}^3"));
                 g.sample_size(10)
