@@ -428,7 +428,7 @@ pub fn assemble(s: &Scene) -> Result<(Simulation, AssemblyNotes), AssemblyError>
     let solids = solids_of(s, &grid, &mut seeded)?;
     let mut solid_fraction = Vec::new();
     for m in &solids {
-        let f = coupling::solid_volume_fractions(&grid, m, numerics.solid_to_cells)
+        let f = coupling::solid_volume_fractions(&grid, m, numerics.solid_to_cells, None)
             .map_err(|e| AssemblyError::Setup(format!("solid '{}': {e}", m.name)))?;
         solid_fraction.resize(f.len(), 0.0);
         for (a, b) in solid_fraction.iter_mut().zip(f) {

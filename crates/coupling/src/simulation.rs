@@ -760,12 +760,18 @@ impl Simulation {
                 let sums = &s.body.field.sums;
                 vertex_sums_to_cells(&grid, &self.share, sums, &mut sc.cell_sums)?;
                 let pts = &s.body.points;
+                // The solid's reference pressure per cell: the cell pressure plus the mean
+                // excess of its points' stress pressure over the fluid pressure where they
+                // are (points that reach a cell from elsewhere carry their own depth's
+                // pressure; their excess is what the solid adds).
+                let pp = &sc.point_pressure;
+                let excess = |p: usize| mean_stress_pressure(&pts.stress[p]) - pp[p];
                 mass_weighted_cell_mean(
                     &grid,
                     &self.share,
                     &pts.mass,
                     &pts.position,
-                    |p| mean_stress_pressure(&pts.stress[p]),
+                    excess,
                     &sc.cell_sums.mass,
                     &mut sc.solid_pressure,
                 )
@@ -783,7 +789,7 @@ impl Simulation {
                         &pts.volume,
                         &pts.position,
                         &pts.velocity,
-                        |p| mean_stress_pressure(&pts.stress[p]),
+                        excess,
                         &mut sc.cell_sums,
                         &mut sc.solid_pressure,
                     )
@@ -791,6 +797,15 @@ impl Simulation {
                     for c in 0..acc.len() {
                         let m = sc.cell_sums.mass[c];
                         sc.cell_sums.force[c] = [m * acc[c][0], m * acc[c][1], m * acc[c][2]];
+                    }
+                }
+                for (sp, (m, p)) in sc
+                    .solid_pressure
+                    .iter_mut()
+                    .zip(sc.cell_sums.mass.iter().zip(&ice.state.pressure))
+                {
+                    if *m > 0.0 {
+                        *sp += p;
                     }
                 }
                 fill_lagrangian(
@@ -859,6 +874,7 @@ impl Simulation {
                 let pts = &p.body.points;
                 let nl = pts.num_layers();
                 let w = pts.layers.weight.clone();
+                let pp = &sc.point_pressure;
                 mass_weighted_cell_mean(
                     &grid,
                     &self.share,
@@ -869,12 +885,21 @@ impl Simulation {
                         for l in 0..nl {
                             s += w[l] * mean_stress_pressure(&pts.stress[i * nl + l]);
                         }
-                        s
+                        s - pp[i]
                     },
                     &sc.cell_sums.mass,
                     &mut sc.solid_pressure,
                 )
                 .map_err(|e| name_point(e, &p.name))?;
+                for (sp, (m, p)) in sc
+                    .solid_pressure
+                    .iter_mut()
+                    .zip(sc.cell_sums.mass.iter().zip(&ice.state.pressure))
+                {
+                    if *m > 0.0 {
+                        *sp += p;
+                    }
+                }
                 fill_lagrangian(
                     &mut self.lagrangian[ns + q],
                     &sc.cell_sums,
@@ -1052,20 +1077,44 @@ fn fill_lagrangian(
     Ok(())
 }
 
-/// The volume fraction a solid takes in each cell at the uniform cell pressure `pressure`,
-/// exactly as the coupled step will hand it to the equilibration (points -> vertices ->
-/// cells, volume from the solid's EOS at its mean stress pressure with the tension floor).
-/// An assembly fills the rest of each cell with the fluids, so that the first equilibration
-/// finds the intended pressure.
+/// The volume fraction a solid takes in each cell, exactly as the coupled step will hand it
+/// to the equilibration (points -> vertices -> cells, volume from the solid's EOS at its
+/// reference pressure with the tension floor). With `cell_pressure` (the fluid's initial cell
+/// pressures) the reference pressure is the cell pressure plus the mean excess of the points'
+/// stress pressure over the fluid pressure interpolated to them, as in the step; without it,
+/// the mean stress pressure of the points. An assembly fills the rest of each cell with the
+/// fluids, so that the first equilibration finds the intended pressure.
 ///
 /// # Errors
-/// [`CouplingError::PointOutside`] for a point outside the grid, or the EOS's error.
+/// [`CouplingError::PointOutside`] for a point outside the grid, [`CouplingError::Length`]
+/// for a pressure array of another grid, or the EOS's error.
 pub fn solid_volume_fractions(
     grid: &Grid,
     solid: &SolidMaterial,
     transfer: SolidToCells,
+    cell_pressure: Option<&[f64]>,
 ) -> Result<Vec<f64>, CouplingError> {
     let pts = &solid.body.points;
+    let point_pressure = match cell_pressure {
+        Some(cp) => {
+            if cp.len() != grid.num_cells() {
+                return Err(CouplingError::Length {
+                    what: "cell pressure",
+                    expected: grid.num_cells(),
+                    found: cp.len(),
+                });
+            }
+            let mut vp = vec![0.0; grid.num_vertices()];
+            cell_to_vertex_average(grid, cp, &mut vp)
+                .map_err(|e| CouplingError::Setup(format!("grid: {e}")))?;
+            let mut pp = Vec::new();
+            interpolate_vertex_scalar_to_points(grid, &vp, &pts.position, &mut pp)
+                .map_err(|e| name_point(e, &solid.name))?;
+            pp
+        }
+        None => vec![0.0; pts.len()],
+    };
+    let excess = |p: usize| mean_stress_pressure(&pts.stress[p]) - point_pressure[p];
     let mut vs = vec![mpm::VertexSums::default(); grid.num_vertices()];
     crate::lagrangian_to_cells::deposit_points_to_vertices(
         grid,
@@ -1087,7 +1136,7 @@ pub fn solid_volume_fractions(
         &share,
         &pts.mass,
         &pts.position,
-        |p| mean_stress_pressure(&pts.stress[p]),
+        excess,
         &sums.mass,
         &mut sp,
     )
@@ -1103,11 +1152,18 @@ pub fn solid_volume_fractions(
             &pts.volume,
             &pts.position,
             &pts.velocity,
-            |p| mean_stress_pressure(&pts.stress[p]),
+            excess,
             &mut sums,
             &mut sp,
         )
         .map_err(|e| name_point(e, &solid.name))?;
+    }
+    if let Some(cp) = cell_pressure {
+        for ((s, m), p) in sp.iter_mut().zip(&sums.mass).zip(cp) {
+            if *m > 0.0 {
+                *s += p;
+            }
+        }
     }
     let v = grid.cell_volume();
     let mut out = vec![0.0; grid.num_cells()];

@@ -53,11 +53,18 @@ fn still_water(n: [usize; 3], steps: usize, with_block: bool) -> (f64, f64, f64)
     }
     // the equilibration EOS through (rho_b, p(zc)) with the rubber's bulk modulus
     let k = 1e8 / (3.0 * (1.0 - 2.0 * 0.45));
-    let eos = constitutive::SolidEos::new(
-        Eos::LinearBulk(constitutive::LinearBulk::new(rho_b, hydro(zc), k).unwrap()),
-        0.0,
-    )
-    .unwrap();
+    let bulk = constitutive::LinearBulk::new(rho_b, hydro(zc), k).unwrap();
+    // The block at rest under its hydrostatic prestress: each point's density is the EOS's
+    // at its own pressure (compressed below the centre, expanded above), as the water's is.
+    for (m, (v, x)) in body
+        .points
+        .mass
+        .iter_mut()
+        .zip(body.points.volume.iter().zip(&body.points.position))
+    {
+        *m = v * bulk.density(hydro(x[2]), 0.0).unwrap();
+    }
+    let eos = constitutive::SolidEos::new(Eos::LinearBulk(bulk), 0.0).unwrap();
     let solid = solid_material("block", body, eos);
     let config = IceConfig {
         thermal: false,
@@ -115,11 +122,12 @@ fn still_water(n: [usize; 3], steps: usize, with_block: bool) -> (f64, f64, f64)
     (umax, umax_s, dp)
 }
 
-/// Fast size. The pressure must be hydrostatic within the 0.5% and the water alone
-/// must stay at rest (below 1e-9 m/s: the Eulerian solver balances its hydrostatic column).
-/// The bound of 1e-6 m/s with the block is checked by `verify_still_water`; it does
-/// not hold yet (the block and the water around it drift at about 2e-5 m/s after 1000
-/// steps), so this guard only keeps the drift below 1e-4 m/s.
+/// Fast size. The pressure must be hydrostatic within the 0.5%, the water alone must
+/// stay at rest (below 1e-9 m/s: the Eulerian solver balances its hydrostatic column), and
+/// with the block the velocities stay below the 1e-6 m/s. The block is seeded at rest
+/// under its hydrostatic prestress (each point's density the EOS's at its own depth), and its
+/// reference pressure in a cell is the cell pressure plus its points' excess over the fluid
+/// pressure around them, so points that reach a cell from another depth do not push on it.
 #[test]
 fn still_water_with_an_immersed_block_stays_nearly_at_rest() {
     let (u0, _, dp0) = still_water([8, 1, 12], 1000, false);
@@ -132,7 +140,7 @@ fn still_water_with_an_immersed_block_stays_nearly_at_rest() {
     );
     assert!(dp < 5e-3 && dp0 < 5e-3, "pressure {dp} (ice alone {dp0})");
     assert!(u0 < 1e-9, "water alone moves: {u0}");
-    assert!(uf < 1e-4 && us < 1e-4, "velocities {uf} {us}");
+    assert!(uf < 1e-6 && us < 1e-6, "velocities {uf} {us}");
 }
 
 #[test]

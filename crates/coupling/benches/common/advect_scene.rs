@@ -79,7 +79,7 @@ pub fn advect_scene(n: usize, block: usize, max_retries: usize) -> Simulation {
         body,
         equilibration: SolidInEquilibration::new(eos),
     };
-    let frac = solid_volume_fractions(&grid, &solid, SolidToCells::ShapeFunctions).unwrap();
+    let frac = solid_volume_fractions(&grid, &solid, SolidToCells::ShapeFunctions, None).unwrap();
     let numerics = Numerics {
         time_step: TimeStepControl {
             max_retries,

@@ -120,7 +120,17 @@ pub fn coupled_with(
     u: [f64; 3],
     transfer: SolidToCells,
 ) -> Simulation {
-    let frac = solid_volume_fractions(grid, &solid, transfer).unwrap();
+    let cell_p: Vec<f64> = (0..grid.num_cells())
+        .map(|c| {
+            let n = grid.cells();
+            let (lo, h) = (grid.lower(), grid.spacing());
+            let ijk = [c % n[0], (c / n[0]) % n[1], c / (n[0] * n[1])];
+            p(std::array::from_fn(|a| {
+                lo[a] + (ijk[a] as f64 + 0.5) * h[a]
+            }))
+        })
+        .collect();
+    let frac = solid_volume_fractions(grid, &solid, transfer, Some(&cell_p)).unwrap();
     let ice = ice_around(grid, boundaries, fluid, config, &frac, p, u, 1e-8);
     SimulationBuilder::new(*grid, boundaries)
         .ice(ice)
