@@ -1017,7 +1017,6 @@ impl IceSolver {
             }
             let (mass_all, vel, rho0, theta, p_eq) =
                 (&s.mass_all, &s.vel, &s.rho0, &s.theta, &s.p_eq);
-            let solid_flux = &s.solid_face_flux[a];
             let (uf, vflux, vh) = (&mut s.uf[a], &mut s.vflux[a], &mut s.vh[a]);
             let dx = l.dx[a];
             let inv_dx = 1.0 / dx;
@@ -1113,17 +1112,16 @@ impl IceSolver {
                                 }
                             }
                         }
-                        ufc[..nmt].copy_from_slice(&u[..nmt]);
-                        flux = interior_face_volume_flux(
-                            &u[..nmt],
-                            nm,
-                            theta,
-                            lc,
-                            rc,
-                            solid_flux,
-                            l.face(a, ijk),
-                            l.face_area(a, ijk) * dt,
-                        );
+                        for k in 0..nmt {
+                            let w = u[k];
+                            ufc[k] = w;
+                            let th = if w > 0.0 {
+                                theta[lc * nmt + k]
+                            } else {
+                                theta[rc * nmt + k]
+                            };
+                            flux += th * w;
+                        }
                     }
                     (Some(cc), None) | (None, Some(cc)) => {
                         let upper = right.is_none();
@@ -1322,8 +1320,6 @@ impl IceSolver {
                         continue;
                     }
                     let (dp, theta) = (&s.dp, &s.theta);
-                    let solid_flux = &s.solid_face_flux[a];
-                    let nm = self.materials.len();
                     let dx = l.dx[a];
                     (
                         s.uf[a].par_chunks_mut(nmt),
@@ -1337,19 +1333,18 @@ impl IceSolver {
                             let ijk = l.face_coords(a, f);
                             if let (Some(lc), Some(rc)) = l.face_cells(a, ijk) {
                                 let g = (dp[rc] - dp[lc]) / dx;
+                                let mut flux = 0.0;
                                 for k in 0..nmt {
-                                    ufc[k] -= dt * vhc[k] * g;
+                                    let w = ufc[k] - dt * vhc[k] * g;
+                                    ufc[k] = w;
+                                    let th = if w > 0.0 {
+                                        theta[lc * nmt + k]
+                                    } else {
+                                        theta[rc * nmt + k]
+                                    };
+                                    flux += th * w;
                                 }
-                                *vfl = interior_face_volume_flux(
-                                    ufc,
-                                    nm,
-                                    theta,
-                                    lc,
-                                    rc,
-                                    solid_flux,
-                                    f,
-                                    l.face_area(a, ijk) * dt,
-                                );
+                                *vfl = flux;
                             }
                         });
                 }
@@ -2017,63 +2012,6 @@ impl IceSolver {
         }
         Ok(())
     }
-}
-
-/// Volume flux rate `sum_k theta_k,f u_k,f` through an interior face between cells `lc` and
-/// `rc` (face `f`, `area_dt = A dt`), the `N` (`u.len()`) materials' face velocities `u`, the
-/// first `nm` of them Eulerian. Without Lagrangian face volumes (`solid_flux` empty), each
-/// material's upwind volume fraction. With them, as the advection does: each Lagrangian
-/// material's own crossing volume, and the fluids share the part of the face it leaves free
-/// (their upwind fractions scaled by `(1 - phi) / (1 - theta_solid,upwind)`), so that the
-/// pressure equation sees the volume the advection will move.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn interior_face_volume_flux(
-    u: &[f64],
-    nm: usize,
-    theta: &[f64],
-    lc: usize,
-    rc: usize,
-    solid_flux: &[f64],
-    f: usize,
-    area_dt: f64,
-) -> f64 {
-    let nmt = u.len();
-    let mut flux = 0.0;
-    if solid_flux.is_empty() {
-        for k in 0..nmt {
-            let w = u[k];
-            let th = if w > 0.0 {
-                theta[lc * nmt + k]
-            } else {
-                theta[rc * nmt + k]
-            };
-            flux += th * w;
-        }
-        return flux;
-    }
-    let ns = nmt - nm;
-    let mut phi = 0.0;
-    for q in 0..ns {
-        let crossing = solid_flux[f * ns + q];
-        flux += crossing / area_dt;
-        let sweep = u[nm + q] * area_dt;
-        if sweep != 0.0 {
-            phi += (crossing / sweep).clamp(0.0, 1.0);
-        }
-    }
-    let phi: f64 = phi.min(1.0);
-    for k in 0..nm {
-        let w = u[k];
-        let d = if w > 0.0 { lc } else { rc };
-        let mut th = theta[d * nmt + k];
-        let solid_in_donor: f64 = (nm..nmt).map(|q| theta[d * nmt + q]).sum();
-        if solid_in_donor < 1.0 - 1e-12 {
-            th *= (1.0 - phi) / (1.0 - solid_in_donor);
-        }
-        flux += th * w;
-    }
-    flux
 }
 
 /// Scales the face fluxes leaving a cell so that no fluid leaves with more mass than the cell
