@@ -292,6 +292,9 @@ impl SimulationBuilder {
 
 #[derive(Debug, Clone, Default)]
 struct Scratch {
+    /// Per solid body: its points' positions and volumes at the start of the step.
+    start_positions: Vec<Vec<[f64; 3]>>,
+    start_volumes: Vec<Vec<f64>>,
     vertex_pressure: Vec<f64>,
     point_pressure: Vec<f64>,
     cell_sums: CellSums,
@@ -743,6 +746,8 @@ impl Simulation {
         {
             let _s = info_span!("1+3 lagrangian to cells").entered();
             sc.vertex_pressure.resize(grid.num_vertices(), 0.0);
+            sc.start_positions.resize(self.solids.len(), Vec::new());
+            sc.start_volumes.resize(self.solids.len(), Vec::new());
             cell_to_vertex_average(&grid, &ice.state.pressure, &mut sc.vertex_pressure)
                 .map_err(|e| CouplingError::Setup(format!("grid: {e}")))?;
             let ns = self.solids.len();
@@ -815,36 +820,10 @@ impl Simulation {
                     &s.equilibration,
                     &s.name,
                 )?;
-                // The volume the body carries across each face (only when every Lagrangian
-                // material gives it: plates do not).
-                let lm = &mut self.lagrangian[q];
-                if self.plates.is_empty() {
-                    let ppc = s.body.settings.points_per_cell;
-                    let rule = PointToCellRule {
-                        shape: s.body.settings.shape,
-                        transfer: self.numerics.solid_to_cells,
-                        half_width: std::array::from_fn(|a| 0.5 / ppc[a] as f64),
-                    };
-                    for f in lm.face_volume_flux.iter_mut() {
-                        f.iter_mut().for_each(|x| *x = 0.0);
-                    }
-                    add_face_volume_fluxes(
-                        &grid,
-                        &rule,
-                        &pts.volume,
-                        &pts.position,
-                        &pts.velocity,
-                        dt,
-                        &mut lm.face_volume_flux,
-                    )
-                    .map_err(|p| CouplingError::PointOutside {
-                        body: s.name.clone(),
-                        point: p,
-                        position: pts.position[p],
-                    })?;
-                } else {
-                    lm.face_volume_flux = Default::default();
-                }
+                // The points before they move: their motion gives the volume the body
+                // carries across each face.
+                sc.start_positions[q].clone_from(&pts.position);
+                sc.start_volumes[q].clone_from(&pts.volume);
             }
             for (q, p) in self.plates.iter_mut().enumerate() {
                 interpolate_vertex_scalar_to_points(
@@ -912,10 +891,10 @@ impl Simulation {
         times.add("1+3 points to cells", t0);
         let t0 = std::time::Instant::now();
         {
-            let _s = info_span!("2+4+7 ice step with lagrangian materials").entered();
-            ice.step(dt, &mut self.lagrangian)?;
+            let _s = info_span!("2+4 ice step to the advection, lagrangian materials").entered();
+            ice.step_to_advection(dt, &mut self.lagrangian)?;
         }
-        times.add("2+4+7 Eulerian step", t0);
+        times.add("2+4 Eulerian step", t0);
         let t0 = std::time::Instant::now();
         {
             let _s = info_span!("5+6 cells to points, stress update").entered();
@@ -943,6 +922,44 @@ impl Simulation {
             }
         }
         times.add("5+6 cells to points, stress update", t0);
+        let t0 = std::time::Instant::now();
+        {
+            let _s = info_span!("7 advection").entered();
+            // The volume each body carried across each face (only when every Lagrangian
+            // material gives it: plates do not).
+            for (q, s) in self.solids.iter().enumerate() {
+                let lm = &mut self.lagrangian[q];
+                if !self.plates.is_empty() {
+                    lm.face_volume_flux = Default::default();
+                    continue;
+                }
+                let ppc = s.body.settings.points_per_cell;
+                let rule = PointToCellRule {
+                    shape: s.body.settings.shape,
+                    transfer: self.numerics.solid_to_cells,
+                    half_width: std::array::from_fn(|a| 0.5 / ppc[a] as f64),
+                };
+                for f in lm.face_volume_flux.iter_mut() {
+                    f.iter_mut().for_each(|x| *x = 0.0);
+                }
+                let pts = &s.body.points;
+                add_face_volume_fluxes(
+                    &grid,
+                    &rule,
+                    &sc.start_volumes[q],
+                    &sc.start_positions[q],
+                    &pts.position,
+                    &mut lm.face_volume_flux,
+                )
+                .map_err(|p| CouplingError::PointOutside {
+                    body: s.name.clone(),
+                    point: p,
+                    position: pts.position[p],
+                })?;
+            }
+            ice.finish_step(&self.lagrangian)?;
+        }
+        times.add("7 advection", t0);
         Ok(())
     }
 

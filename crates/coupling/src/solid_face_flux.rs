@@ -14,9 +14,9 @@
 //! point's weight on the cells below face `f`. The face fluxes below are those terms times the
 //! point volume: their divergence is the change of the solid's cell volumes to round-off.
 //!
-//! The displacement is predicted from the points' start-of-step velocities; it is exact for a
-//! translating body (the `advect` case) and off by `O(dt^2)` where a body accelerates. Serial
-//! over the points in their order: deterministic.
+//! The displacement is the points' actual motion over the step (the coupled step moves the
+//! points before the Eulerian advection). Serial over the points in their order:
+//! deterministic.
 
 use crate::simulation::SolidToCells;
 use grid::Grid;
@@ -116,16 +116,15 @@ fn below(ac: &AxisCells, f: isize) -> f64 {
     s
 }
 
-/// Adds the face volume fluxes of the points (volume `volume[p]`, moving from `position[p]` by
-/// `dt velocity[p]`) to `out` (per axis, ice's face order; inactive axes untouched). Returns
-/// the first point whose start or end position is outside the grid.
+/// Adds the face volume fluxes of the points (volume `volume[p]`, moving from `from[p]` to
+/// `to[p]`) to `out` (per axis, ice's face order; inactive axes untouched). Returns the first
+/// point whose start or end position is outside the grid.
 pub fn add_face_volume_fluxes(
     grid: &Grid,
     rule: &PointToCellRule,
     volume: &[f64],
-    position: &[[f64; 3]],
-    velocity: &[[f64; 3]],
-    dt: f64,
+    from: &[[f64; 3]],
+    to: &[[f64; 3]],
     out: &mut [Vec<f64>; 3],
 ) -> Result<(), usize> {
     let n = grid.cells();
@@ -147,8 +146,7 @@ pub fn add_face_volume_fluxes(
         }
     }
     for p in 0..volume.len() {
-        let x = position[p];
-        let y: [f64; 3] = std::array::from_fn(|a| x[a] + dt * velocity[p][a]);
+        let (x, y) = (from[p], to[p]);
         let mut old = [AxisCells {
             first: 0,
             w: [0.0; 4],
@@ -255,7 +253,8 @@ mod tests {
                     half_width: [0.25; 3],
                 };
                 let h = grid.spacing();
-                let (mut v, mut x, mut u) = (Vec::new(), Vec::new(), Vec::new());
+                let (mut v, mut x, mut u): (Vec<f64>, Vec<[f64; 3]>, Vec<[f64; 3]>) =
+                    (Vec::new(), Vec::new(), Vec::new());
                 for _ in 0..300 {
                     // keep GIMP and point domains inside: a margin of one cell
                     let pos: [f64; 3] = std::array::from_fn(|a| {
@@ -275,14 +274,13 @@ mod tests {
                         }
                     }));
                 }
-                let dt = 1.0;
-                let mut flux: [Vec<f64>; 3] = Default::default();
-                add_face_volume_fluxes(&grid, &rule, &v, &x, &u, dt, &mut flux).unwrap();
                 let y: Vec<[f64; 3]> = x
                     .iter()
                     .zip(&u)
-                    .map(|(x, u)| std::array::from_fn(|a| x[a] + dt * u[a]))
+                    .map(|(x, u)| std::array::from_fn(|a| x[a] + u[a]))
                     .collect();
+                let mut flux: [Vec<f64>; 3] = Default::default();
+                add_face_volume_fluxes(&grid, &rule, &v, &x, &y, &mut flux).unwrap();
                 let before = cell_volumes(&grid, &rule, &v, &x);
                 let after = cell_volumes(&grid, &rule, &v, &y);
                 let n = cells;

@@ -171,6 +171,8 @@ struct Scratch {
     spec: Vec<f64>,
     /// Advective face fluxes per axis, `[(f * N + k) * 6 + j]`.
     adv_flux: [Vec<f64>; 3],
+    /// The step begun by `step_to_advection` (its dt), waiting for `finish_step`.
+    pending_dt: Option<f64>,
     /// Volume of each Lagrangian material crossing each face during the step, per axis
     /// `[f * ns + q]`, when every one of them gives it; empty otherwise.
     solid_face_flux: [Vec<f64>; 3],
@@ -656,22 +658,6 @@ impl IceSolver {
         resize(&mut s.solid_dvel, n * ns * 3);
         resize(&mut s.solid_dvol, n * ns);
         s.solid_kappa = solids.iter().map(|m| m.compressibility()).collect();
-        let all_fluxes = !solids.is_empty()
-            && solids
-                .iter()
-                .all(|m| m.face_volume_flux.iter().any(|f| !f.is_empty()));
-        for a in 0..3 {
-            s.solid_face_flux[a].clear();
-            if all_fluxes {
-                let nf = self.layout.nfaces[a];
-                s.solid_face_flux[a].resize(nf * ns, 0.0);
-                for (q, m) in solids.iter().enumerate() {
-                    for (f, x) in m.face_volume_flux[a].iter().enumerate() {
-                        s.solid_face_flux[a][f * ns + q] = *x;
-                    }
-                }
-            }
-        }
         if s.solid_any.len() != n {
             s.solid_any = vec![false; n];
         }
@@ -934,11 +920,28 @@ impl IceSolver {
     /// Advances the Eulerian materials by `dt`, with the Lagrangian materials `solids` taking
     /// part in the equilibration, the pressure change, the pressure force and the exchange;
     /// their `velocity_change` and `volume_change` are written (see [`crate::coupling`]).
+    /// The same as [`IceSolver::step_to_advection`] followed by [`IceSolver::finish_step`].
     pub fn step(
         &mut self,
         dt: f64,
         solids: &mut [LagrangianMaterial],
     ) -> Result<StepReport, IceError> {
+        let report = self.step_to_advection(dt, solids)?;
+        self.finish_step(solids)?;
+        Ok(report)
+    }
+
+    /// The step up to the advection (equilibration, face velocities, pressure change,
+    /// pressure force, exchange): the Lagrangian materials' `velocity_change` and
+    /// `volume_change` are written. The coupling layer then moves its points and may set each
+    /// material's `face_volume_flux` from their actual motion before [`IceSolver::finish_step`]
+    /// advects the Eulerian materials.
+    pub fn step_to_advection(
+        &mut self,
+        dt: f64,
+        solids: &mut [LagrangianMaterial],
+    ) -> Result<StepReport, IceError> {
+        self.scratch.pending_dt = None;
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(IceError::Setup(format!(
                 "time step must be finite and > 0, got {dt}"
@@ -968,7 +971,6 @@ impl IceSolver {
         self.pressure_change(dt, &mut report)?;
         self.face_pressures();
         self.lagrangian_step(dt);
-        self.advect(dt)?;
         // Hand back the Lagrangian materials' changes.
         let ns = solids.len();
         let s = &self.scratch;
@@ -983,10 +985,49 @@ impl IceSolver {
                 m.volume_change[c] = s.solid_dvol[j];
             }
         }
+        self.scratch.pending_dt = Some(dt);
+        Ok(report)
+    }
+
+    /// Completes the step begun by [`IceSolver::step_to_advection`]: the advection of the
+    /// Eulerian materials (with the Lagrangian materials' `face_volume_flux` where every one
+    /// of them gives it) and the end-of-step pressure. `solids` are the same materials.
+    pub fn finish_step(&mut self, solids: &[LagrangianMaterial]) -> Result<(), IceError> {
+        let dt = self.scratch.pending_dt.take().ok_or_else(|| {
+            IceError::Setup("finish_step without a step_to_advection before it".into())
+        })?;
+        let (n, ns) = (self.layout.num_cells(), solids.len());
+        if self.scratch.nmt != self.num_materials() + ns {
+            return Err(IceError::Setup(format!(
+                "finish_step with {ns} Lagrangian materials, the step began with {}",
+                self.scratch.nmt - self.num_materials()
+            )));
+        }
+        for m in solids {
+            m.validate(n, self.layout.nfaces)?;
+        }
+        let s = &mut self.scratch;
+        let all_fluxes = !solids.is_empty()
+            && solids
+                .iter()
+                .all(|m| m.face_volume_flux.iter().any(|f| !f.is_empty()));
+        for a in 0..3 {
+            s.solid_face_flux[a].clear();
+            if all_fluxes {
+                let nf = self.layout.nfaces[a];
+                s.solid_face_flux[a].resize(nf * ns, 0.0);
+                for (q, m) in solids.iter().enumerate() {
+                    for (f, x) in m.face_volume_flux[a].iter().enumerate() {
+                        s.solid_face_flux[a][f * ns + q] = *x;
+                    }
+                }
+            }
+        }
+        self.advect(dt)?;
         std::mem::swap(&mut self.state.pressure, &mut self.scratch.p_new);
         self.state.void_fraction.copy_from_slice(&self.scratch.void);
         self.state.time += dt;
-        Ok(report)
+        Ok(())
     }
 
     /// Face velocities per material (METHOD 5a.2) and the face volume fluxes.
@@ -1807,25 +1848,28 @@ impl IceSolver {
                 };
                 let w = uf[f * nmt + k];
                 if !solid_flux.is_empty() && w * area * dt != 0.0 {
-                    // The Lagrangian materials occupy the fraction phi of the face that their
-                    // crossing volume fills; the fluids share the rest in the donor's
-                    // proportions (the donor's own solid fraction is taken out).
+                    // The Lagrangian materials' actual crossing volume replaces their upwind
+                    // estimate theta_up u A dt; the difference goes to the fluids (by their
+                    // shares of the donor), so that the fluids' cell volumes follow the
+                    // materials' moving volume exactly (a translating body: the fluids get
+                    // u A dt minus what the body carries across).
                     let face_volume = w * area * dt;
-                    // Each material's share of the face: its crossing volume over what its own
-                    // face velocity sweeps.
                     let ns = nmt - nm;
-                    let mut phi = 0.0;
+                    let mut delta = 0.0;
                     for q in 0..ns {
-                        let sweep = uf[f * nmt + nm + q] * area * dt;
-                        if sweep != 0.0 {
-                            phi += (solid_flux[f * ns + q] / sweep).clamp(0.0, 1.0);
-                        }
+                        let us = uf[f * nmt + nm + q];
+                        let up = if us > 0.0 { left } else { right };
+                        let th_up = up.map_or(0.0, |c| s.theta[c * nmt + nm + q]);
+                        delta += th_up * us * area * dt - solid_flux[f * ns + q];
                     }
-                    let phi = phi.min(1.0);
-                    let solid_in_donor: f64 = (nm..nmt).map(|q| s.theta[dk * nmt + q]).sum::<f64>();
-                    if solid_in_donor < 1.0 - 1e-12 {
-                        th *= (1.0 - phi) / (1.0 - solid_in_donor);
+                    let s_fluid: f64 = (0..nm)
+                        .filter(|&j| donor[j] == dk)
+                        .map(|j| theta_donor[j])
+                        .sum();
+                    if s_fluid > 0.0 {
+                        th += delta * (theta_donor[k] / s_fluid) / face_volume;
                     }
+                    th = th.max(0.0);
                     // Never more than the donor holds of this fluid (volume and mass; the
                     // face density of the second-order reconstruction may exceed the donor's).
                     let held = theta_donor[k] * l.volume(dk);
