@@ -9,7 +9,9 @@
 //! volume fluxes (the solid displaces fluid), in the pressure force and in the momentum
 //! exchange, and writes back what step 5 needs: the per-cell change of the material's velocity
 //! over the step (`velocity_change`) and of its volume (`volume_change`, eq. 4). The
-//! Lagrangian material is not advected by the Eulerian step: its points move it.
+//! Lagrangian material is not advected by the Eulerian step: its points move it. A coupling
+//! that moves its points within the step calls [`crate::IceSolver::step_to_advection`], moves
+//! them, sets `face_volume_flux` from their motion, then [`crate::IceSolver::finish_step`].
 
 use crate::error::IceError;
 
