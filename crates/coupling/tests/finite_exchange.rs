@@ -3,7 +3,8 @@
 //! moving through still air in a closed box conserves total momentum to round-off (the
 //! ledger's imbalance, which counts the walls' impulse), hands momentum to the air, and less
 //! of it the weaker the drag. (A finite K with the block and air translating together is not
-//! yet stable where trace air sits inside the block; see the coupling crate's docs.)
+//! yet stable where trace air sits inside the block: the known limitation in
+//! `coupling::simulation`.)
 mod common;
 use common::*;
 use constitutive::SolidModel;
