@@ -760,12 +760,16 @@ impl IceSolver {
                         absent[k]
                     };
                     if thermal && m > 0.0 && !(es[k] > 0.0) {
-                        // A trace of a material (below 1e-6 of the cell's mass) whose carried
-                        // energy went non-positive through round-off of its tiny mass: it
-                        // takes part in this equilibration at its reference energy (the state
-                        // is not changed, so energy stays conserved).
-                        let cell_mass: f64 = st.mass[c * nm..(c + 1) * nm].iter().sum();
-                        if m < 1e-6 * cell_mass {
+                        // A trace of a material (below 1e-3 of the cell's mass, the
+                        // Lagrangian materials' included) whose carried energy went
+                        // non-positive through round-off of its small mass: it takes part in
+                        // this equilibration at its reference energy (the state is not
+                        // changed, so energy stays conserved). Seen: 6e-10 kg of air at
+                        // -2.9e8 J/kg beside 1.2e-6 kg of water in a cell the water's jet
+                        // had nearly emptied; 1e-9 kg of air beside 16 g of steel.
+                        let cell_mass: f64 = st.mass[c * nm..(c + 1) * nm].iter().sum::<f64>()
+                            + ma[nm..].iter().sum::<f64>();
+                        if m < 1e-3 * cell_mass {
                             es[k] = absent[k];
                         }
                     }
@@ -1632,6 +1636,10 @@ impl IceSolver {
             (&mut dvel_dummy, &mut dvol_dummy)
         };
         let inv_dx = l.dx.map(|d| 1.0 / d);
+        let mut barotropic = [false; MAX_MATERIALS];
+        for (k, m) in self.materials.iter().enumerate() {
+            barotropic[k] = m.eos.is_barotropic();
+        }
         let cell = |c: usize,
                     vl: &mut [f64],
                     ml: &mut [f64],
@@ -1764,6 +1772,21 @@ impl IceSolver {
                     }
                 }
                 let rest = work - dke_total - pdv_total;
+                let share = dissipation_shares(
+                    rest,
+                    |k| mass_all[base + k],
+                    |k| barotropic[k],
+                    |k| {
+                        let i = base + k;
+                        let mut k1 = 0.0;
+                        for d in 0..3 {
+                            k1 += vel[i * 3 + d] * vel[i * 3 + d];
+                        }
+                        st.energy[c * nm + k] - 0.5 * mass_all[i] * k1
+                    },
+                    nm,
+                    m_e,
+                );
                 for k in 0..nm {
                     let i = base + k;
                     let old = st.energy[c * nm + k];
@@ -1772,7 +1795,7 @@ impl IceSolver {
                     } else if solid_any[c] {
                         old + dke[k] + pdv[k]
                     } else {
-                        old + dke[k] + pdv[k] + mass_all[i] / m_e * rest
+                        old + dke[k] + pdv[k] + share[k] * rest
                     };
                 }
             }
@@ -2247,6 +2270,64 @@ impl IceSolver {
     }
 }
 
+/// How the rest of a mixed cell's conservative work (`rest`, the work less every material's
+/// kinetic-energy change and isentropic `p dV`) is shared among its Eulerian materials:
+/// fractions summing to one.
+///
+/// Heating (`rest >= 0`, the dissipation of shocks and of the exchange) goes in proportion to
+/// mass, the same specific heating for all. Cooling (`rest < 0`, a round-off-level residue
+/// of the conservative form) must not drive a gas's internal energy negative: it goes to the
+/// barotropic materials (whose carried energy enters no equation of state) in proportion to
+/// mass when there are any, else in proportion to each material's internal energy (the same
+/// relative cooling for all). Seen without this: air jetted into a cell with 2000 times its
+/// mass of water took the water's specific share of the cooling and reached -2.9e8 J/kg.
+fn dissipation_shares(
+    rest: f64,
+    mass: impl Fn(usize) -> f64,
+    barotropic: impl Fn(usize) -> bool,
+    internal_energy: impl Fn(usize) -> f64,
+    nm: usize,
+    total_mass: f64,
+) -> [f64; MAX_MATERIALS] {
+    let mut share = [0.0; MAX_MATERIALS];
+    let by_mass = |share: &mut [f64; MAX_MATERIALS], pick: &dyn Fn(usize) -> bool| -> bool {
+        let total: f64 = (0..nm).filter(|&k| pick(k)).map(|k| mass(k).max(0.0)).sum();
+        if total > 0.0 {
+            for k in 0..nm {
+                if pick(k) {
+                    share[k] = mass(k).max(0.0) / total;
+                }
+            }
+        }
+        total > 0.0
+    };
+    if rest >= 0.0 {
+        if !by_mass(&mut share, &|_| true) && total_mass > 0.0 {
+            for k in 0..nm {
+                share[k] = mass(k) / total_mass;
+            }
+        }
+        return share;
+    }
+    if by_mass(&mut share, &|k| barotropic(k) && mass(k) > 0.0) {
+        return share;
+    }
+    let total: f64 = (0..nm)
+        .filter(|&k| mass(k) > 0.0)
+        .map(|k| internal_energy(k).max(0.0))
+        .sum();
+    if total > 0.0 {
+        for k in 0..nm {
+            if mass(k) > 0.0 {
+                share[k] = internal_energy(k).max(0.0) / total;
+            }
+        }
+    } else {
+        by_mass(&mut share, &|_| true);
+    }
+    share
+}
+
 /// Scales the face fluxes leaving a cell so that no fluid leaves with more mass than the cell
 /// holds (a trace of fluid next to a Lagrangian material can be asked for more through several
 /// faces at once). Each face has one donor per fluid, so the scaling is per donor and the same
@@ -2360,4 +2441,50 @@ fn slips_against(rho_fluid: f64, rho_solid: f64) -> bool {
 /// locking it would move the body's surface out by a cell.
 fn surface_reach(theta: f64) -> f64 {
     (2.0 * theta).clamp(0.0, 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::dissipation_shares;
+
+    /// The shares of `rest` for masses `m`, barotropic flags `b` and internal energies `u`.
+    fn shares(rest: f64, m: &[f64], b: &[bool], u: &[f64]) -> Vec<f64> {
+        let total: f64 = m.iter().sum();
+        dissipation_shares(rest, |k| m[k], |k| b[k], |k| u[k], m.len(), total)[..m.len()].to_vec()
+    }
+
+    #[test]
+    fn heating_is_shared_by_mass() {
+        let s = shares(1.0, &[3.0, 1.0], &[true, false], &[0.0, 5.0]);
+        assert_eq!(s, vec![0.75, 0.25]);
+    }
+
+    #[test]
+    fn cooling_goes_to_the_barotropic_materials_first() {
+        // Water (barotropic) with a little air: the air's internal energy is left alone.
+        let s = shares(
+            -1.0,
+            &[2e-3, 1e-6, 1e-3],
+            &[true, false, true],
+            &[0.0, 0.2, 0.0],
+        );
+        assert!((s[0] - 2.0 / 3.0).abs() < 1e-15 && s[1] == 0.0);
+        assert!((s[2] - 1.0 / 3.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn cooling_among_gases_keeps_every_internal_energy_positive() {
+        // Two gases, the light one with little internal energy: by mass it would lose 0.5 of
+        // the 1.0 taken, more than its 0.1; in proportion to internal energy it loses 1/31.
+        let (m, u) = ([1.0, 1.0], [3.0, 0.1]);
+        let s = shares(-1.0, &m, &[false, false], &u);
+        for k in 0..2 {
+            let after = u[k] - s[k];
+            assert!(
+                after > 0.0 && (after / u[k] - 2.1 / 3.1).abs() < 1e-12,
+                "{s:?}"
+            );
+        }
+        assert!((s[0] + s[1] - 1.0).abs() < 1e-15);
+    }
 }
