@@ -69,17 +69,13 @@ struct Outcome {
     limited_by: Vec<(String, usize)>,
 }
 
-fn run_wing_tank(end_time: f64) -> Outcome {
-    let path = root().join("fixtures/scenes/wing_tank_quarter.ron");
+fn run_wing_tank(file: &str, end_time: f64) -> Outcome {
+    let path = root().join("fixtures/scenes").join(file);
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("end_time: 2e-3,"));
     let text = text.replace("end_time: 2e-3,", &format!("end_time: {end_time:e},"));
-    let l = scene::load_str(
-        &text,
-        "wing_tank_quarter.ron",
-        &root().join("fixtures/scenes"),
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    let l = scene::load_str(&text, file, &root().join("fixtures/scenes"))
+        .unwrap_or_else(|e| panic!("{e}"));
     let (mut sim, _) = hydroram::assembly::assemble(&l.scene).unwrap_or_else(|e| panic!("{e}"));
     let gauge = hydroram::gauges::cell_of(&sim, GAUGE);
     // The bottom panel's points: the plate points on z = -6.5 in, by their initial position.
@@ -149,8 +145,8 @@ fn run_wing_tank(end_time: f64) -> Outcome {
     }
 }
 
-fn check(name: &str, end_time: f64, full: bool) {
-    let o = run_wing_tank(end_time);
+fn check(file: &str, name: &str, end_time: f64, full: bool) {
+    let o = run_wing_tank(file, end_time);
     let t_impact = NOSE_GAP / V0;
     let t_sound = t_impact + (TOP_Z - GAUGE[2]) / C_WATER;
     // The drag law over the depth the nose reached below the panel (the quarter's mass and
@@ -216,13 +212,28 @@ fn check(name: &str, end_time: f64, full: bool) {
 /// The fast version: to 0.2 ms (the panel failing at the entry, the bottom panel moving).
 #[test]
 fn wing_tank_perforates_the_top_panel_and_the_shock_reaches_the_bottom() {
-    check("to 0.2 ms", 2e-4, false);
+    check("wing_tank_quarter.ron", "to 0.2 ms", 2e-4, false);
 }
 
 #[test]
 #[ignore = "full size: cargo xtask verify"]
 fn verify_wing_tank() {
-    check("to its end time 2 ms", 2e-3, true);
+    check("wing_tank_quarter.ron", "to its end time 2 ms", 2e-3, true);
+}
+
+/// The 2x finer preset to 2 ms (about 3700 steps, 15 to 25 minutes on two cores): the
+/// projectile crosses the water fast enough to hit the domain's bottom wall below the
+/// bottom panel at about 350 m/s, and the water jets out of the ruptured bottom panel into
+/// the nearly emptied air there, the hard part of this case.
+#[test]
+#[ignore = "hard case, full size: cargo xtask stability"]
+fn stability_wing_tank_fine() {
+    check(
+        "wing_tank_quarter_fine.ron",
+        "2x finer, to its end time 2 ms",
+        2e-3,
+        true,
+    );
 }
 
 /// The wing tank's first 40 steps with 1 and with 2 threads: the same state, bit for bit

@@ -61,12 +61,20 @@ struct Options {
     transfer: SolidToCells,
     /// Free slip of the water along the cylinder ([`coupling::solid_slip`]).
     slip: bool,
+    /// Half width of the (quarter-symmetric) tank and its depth below the surface (m).
+    half: f64,
+    bottom: f64,
+    /// The drag fit starts at this nose depth (m).
+    fit_from: f64,
 }
 
 const THROUGH_PLATE: Options = Options {
     plate: true,
     transfer: SolidToCells::ShapeFunctions,
     slip: true,
+    half: 0.06,
+    bottom: 0.3,
+    fit_from: 0.023,
 };
 
 const NO_PLATE: Options = Options {
@@ -80,8 +88,8 @@ fn projectile_into_water(dx: f64, depth_end: f64) -> Measured {
 
 fn projectile_with(dx: f64, depth_end: f64, opt: Options) -> Measured {
     let (a, len, rho_s, v0) = (0.0115, 0.058, 7833.0, 600.0);
-    let half = 0.06;
-    let (z_lo, z_hi) = (-(0.3 / dx).round() * dx, (0.1 / dx).round() * dx);
+    let half = opt.half;
+    let (z_lo, z_hi) = (-(opt.bottom / dx).round() * dx, (0.1 / dx).round() * dx);
     let n = [
         (half / dx).round() as usize,
         (half / dx).round() as usize,
@@ -253,10 +261,26 @@ fn projectile_with(dx: f64, depth_end: f64, opt: Options) -> Measured {
         steps += 1;
     }
     let (depth, v_end) = *path.last().unwrap();
-    // least squares of ln v against the nose depth from two radii below the surface on
+    // least squares of ln v against the nose depth from `fit_from` (two radii) on
+    if std::env::var("PROJECTILE_TRACE").is_ok() {
+        // the local C_d over each centimetre of the path
+        let mut from = 0;
+        for (i, p) in path.iter().enumerate() {
+            if p.0 - path[from].0 >= 0.01 || i + 1 == path.len() {
+                let q = path[from];
+                let cd_local = -(p.1 / q.1).ln() / (p.0 - q.0) * 2.0 * mass
+                    / (1000.0 * std::f64::consts::PI * a * a);
+                println!(
+                    "  depth {:.3}..{:.3} m: v {:.1} m/s, local C_d {cd_local:.3}",
+                    q.0, p.0, p.1
+                );
+                from = i;
+            }
+        }
+    }
     let fit: Vec<(f64, f64)> = path
         .iter()
-        .filter(|p| p.0 >= 2.0 * a)
+        .filter(|p| p.0 >= opt.fit_from)
         .map(|p| (p.0, p.1.ln()))
         .collect();
     let nf = fit.len() as f64;
@@ -433,8 +457,10 @@ fn verify_projectile_drag_converges() {
 }
 
 /// Exploration: `PROJECTILE_DX` (m), `PROJECTILE_DEPTH` (m), `PROJECTILE_PLATE` (0/1),
-/// `PROJECTILE_TRANSFER` (`shape`/`domains`), `PROJECTILE_SLIP` (0/1); `PROJECTILE_TRACE`
-/// prints the step, its limit and the fastest cell of each fluid every 20 steps.
+/// `PROJECTILE_TRANSFER` (`shape`/`domains`), `PROJECTILE_SLIP` (0/1), `PROJECTILE_HALF`
+/// and `PROJECTILE_BOTTOM` (the tank's half width and depth, m), `PROJECTILE_FIT_FROM` (the
+/// depth the drag fit starts at, m); `PROJECTILE_TRACE` prints the step, its limit and the
+/// fastest cell of each fluid every 20 steps, and the local C_d per centimetre of path.
 #[test]
 #[ignore = "exploration, driven by environment variables"]
 fn explore_projectile_into_water() {
@@ -449,6 +475,9 @@ fn explore_projectile_into_water() {
             SolidToCells::ShapeFunctions
         },
         slip: var("PROJECTILE_SLIP", "1") == "1",
+        half: var("PROJECTILE_HALF", "0.06").parse().unwrap(),
+        bottom: var("PROJECTILE_BOTTOM", "0.3").parse().unwrap(),
+        fit_from: var("PROJECTILE_FIT_FROM", "0.023").parse().unwrap(),
     };
     let m = projectile_with(dx, depth, opt);
     report(dx, &m);
