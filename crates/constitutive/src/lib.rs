@@ -22,7 +22,10 @@
 //! `partials(rho, e)` (dp/drho, dp/de) and, for thermal forms, `temperature`, `specific_energy`,
 //! `specific_energy_from_pressure`, `cv`; [`Eos::at_pressure`] gives everything one Newton
 //! step of the equilibration needs.
-//! [`Eos::is_barotropic`] tells whether `e` is used. See the [`eos`] module for conventions.
+//! [`Eos::is_barotropic`] tells whether `e` is used. A barotropic model's stored specific
+//! energy `e(rho) = int_{rho_ref}^{rho} p/r^2 dr` (closed forms, from the reference state of
+//! [`Eos::barotropic_reference`]) is [`Eos::barotropic_energy`]. See the [`eos`] module for
+//! conventions.
 //!
 //! ## Solid response ([`SolidModel`], rate form)
 //! - isotropic hypoelastic law (`G`, `K`), objective through the Dienes rotation below;

@@ -3,6 +3,9 @@
 //!
 //! It is the stiffened gas with `p_inf = 0` and is evaluated by that code.
 //!
+//! **Stored energy of the isentrope** (from `rho_ref`):
+//! `e(rho) = int_{rho_ref}^{rho} p/r^2 dr = (p/rho - p_ref/rho_ref)/(gamma - 1)`.
+//!
 //! **Valid range:** `p > 0` and `rho > 0` (thermal form: `e > 0`); no tension.
 
 use super::{Closure, PressurePartials, StiffenedGas};
@@ -94,6 +97,11 @@ impl IdealGas {
     /// Specific energy `e = cv T` (thermal form only).
     pub fn specific_energy(&self, rho: f64, temperature: f64) -> Result<f64, EosError> {
         self.as_stiffened().specific_energy(rho, temperature)
+    }
+
+    /// Stored specific energy of the isentropic form (module docs); `None` for the thermal one.
+    pub(crate) fn barotropic_energy(&self, rho: f64) -> Option<Result<f64, EosError>> {
+        self.as_stiffened().barotropic_energy(rho)
     }
 
     pub(crate) fn cv_thermal(&self) -> Result<f64, EosError> {

@@ -5,8 +5,14 @@
 //! tension included, with `rho = rho_ref exp((p - p_ref)/K)`.
 //!
 //! Used for the volumetric response of solids (K = E / (3 (1 - 2 nu))).
+//!
+//! **Stored energy** (from `rho_ref`), with `s = ln(rho/rho_ref)`:
+//! `e(rho) = int_{rho_ref}^{rho} p/r^2 dr = p_ref/rho_ref (1 - e^-s) + K/rho_ref (1 - (1 + s) e^-s)`,
+//! the elastic part `K s^2/(2 rho_ref) + O(s^3)`.
 
-use super::{PressurePartials, check_density, check_finite, check_param, finite_result};
+use super::{
+    PressurePartials, check_density, check_finite, check_param, expm1_minus_x, finite_result,
+};
 use crate::error::EosError;
 
 /// Constant-bulk-modulus parameters.
@@ -82,6 +88,21 @@ impl LinearBulk {
         )?;
         check_density(NAME, rho)?;
         Ok(rho)
+    }
+
+    /// Stored specific energy `int_{rho_ref}^{rho} p/r^2 dr` (J/kg), see the module docs.
+    pub(crate) fn barotropic_energy(&self, rho: f64) -> Option<Result<f64, EosError>> {
+        Some(check_density(NAME, rho).and_then(|_| {
+            let s = (rho / self.rho_ref).ln();
+            let em = (-s).exp_m1(); // e^-s - 1
+            // 1 - (1 + s) e^-s = -E(-s) - s expm1(-s), both O(s^2), no cancellation
+            let elastic = self.bulk_modulus / self.rho_ref * (-expm1_minus_x(-s) - s * em);
+            finite_result(
+                NAME,
+                "stored energy",
+                elastic - self.p_ref / self.rho_ref * em,
+            )
+        }))
     }
 
     pub(crate) fn temperature(&self, _rho: f64, _e: f64) -> Result<f64, EosError> {

@@ -10,6 +10,12 @@
 //!
 //! The same formula is used in tension (`eta < 0`).
 //!
+//! **Stored energy of the barotropic form** (from `rho0`, where `p = 0`): with `d eta =
+//! rho0 drho/rho^2`, `e(rho) = int_{rho0}^{rho} p_H/r^2 dr = (1/rho0) int_0^eta p_H d eta'
+//! = (c0^2/s^2) [y/(1 - y) + ln(1 - y)]`, `y = s eta` (`c0^2 eta^2/2` to leading order). It is
+//! the area under the Hugoniot, not the Hugoniot energy `e_H` (the Rayleigh-line area): the
+//! barotropic form follows the Hugoniot reversibly.
+//!
 //! References: Meyers, *Dynamic Behavior of Materials* (Wiley, 1994), ch. 4-5 (Us-Up Hugoniot,
 //! Mie-Gruneisen form); Steinberg (1996), *Equation of State and Strength Properties of Selected
 //! Materials*, LLNL UCRL-MA-106439 (parameter sets, Gruneisen form with `Gamma rho` constant).
@@ -263,6 +269,28 @@ impl MieGruneisen {
             model: NAME,
             what: "density at given pressure and energy",
         })
+    }
+
+    /// Stored specific energy of the barotropic form (module docs); `None` for the thermal one.
+    pub(crate) fn barotropic_energy(&self, rho: f64) -> Option<Result<f64, EosError>> {
+        if self.thermal {
+            return None;
+        }
+        Some(self.partials(rho, 0.0).map(|_| {
+            let y = self.s * (1.0 - self.rho0 / rho);
+            // y/(1 - y) + ln(1 - y) = sum_{k>=2} (1 - 1/k) y^k: the series below |y| = 0.05
+            // (14 terms, truncation under 1e-16 of the sum), the closed form above
+            let f = if y.abs() < 0.05 {
+                let mut acc = 0.0;
+                for k in (2..=16).rev() {
+                    acc = acc * y + (1.0 - 1.0 / k as f64);
+                }
+                acc * y * y
+            } else {
+                y / (1.0 - y) + (-y).ln_1p()
+            };
+            self.c0 * self.c0 / (self.s * self.s) * f
+        }))
     }
 
     /// Temperature `T = t0 + e/cv` (thermal form only).

@@ -16,6 +16,23 @@
 //!   barotropic models it equals `rho * compressibility`.
 //! - Every function checks its inputs and its valid range and returns [`EosError`] outside it,
 //!   never NaN. Tension (negative pressure) is allowed where the model allows it, see each model.
+//!
+//! # Stored energy of a barotropic model
+//! A barotropic fluid stores the work done on it along its reference curve:
+//! [`Eos::barotropic_energy`] gives `e(rho) = int_{rho_ref}^{rho} p(r)/r^2 dr` (J/kg), so that
+//! `de/drho = p/rho^2`, i.e. `de = -p dv`. Conventions:
+//! - the lower limit is the model's own reference density ([`Eos::barotropic_reference`]:
+//!   Tait `rho0`, linear bulk and the gas isentropes `rho_ref`, Mie-Gruneisen `rho0`), so
+//!   `e(rho_ref) = 0`;
+//! - the integrand is the absolute pressure, so with `p_ref` the pressure at `rho_ref`
+//!   `e = e_el + p_ref (1/rho_ref - 1/rho)`: the elastic part `e_el = int (p - p_ref)/r^2 dr >= 0`
+//!   (zero only at `rho_ref`) plus the work against the reference pressure, `p_ref dV` per unit
+//!   mass, which is negative for expansion. The split matters only for the reading of one
+//!   number: an energy account uses differences of `sum m e`, and in a closed domain whose
+//!   fluids keep their total volume the `p_ref` parts of those differences cancel;
+//! - closed forms with the cancellation near `rho_ref` removed (`expm1`, `ln_1p` and short
+//!   series), accurate to a few ulps of the elastic part at any amplitude. Thermal forms have
+//!   none (`None`): their energy is a state variable.
 
 mod ideal_gas;
 mod linear_bulk;
@@ -229,6 +246,34 @@ impl Eos {
     pub fn cv(&self) -> Result<f64, EosError> {
         dispatch!(self, m => m.cv_thermal())
     }
+
+    /// The reference state `(rho_ref, p_ref)` from which [`Eos::barotropic_energy`] is
+    /// measured (`p_ref = p(rho_ref)`); `None` for the thermal forms.
+    pub fn barotropic_reference(&self) -> Option<(f64, f64)> {
+        match *self {
+            Eos::IdealGas(m) => match m.closure {
+                Closure::Isentrope { rho_ref, p_ref } => Some((rho_ref, p_ref)),
+                Closure::Energy => None,
+            },
+            Eos::StiffenedGas(m) => match m.closure {
+                Closure::Isentrope { rho_ref, p_ref } => Some((rho_ref, p_ref)),
+                Closure::Energy => None,
+            },
+            Eos::Tait(m) => Some((m.rho0, m.p0)),
+            Eos::MieGruneisen(m) => (!m.thermal).then_some((m.rho0, 0.0)),
+            Eos::LinearBulk(m) => Some((m.rho_ref, m.p_ref)),
+        }
+    }
+
+    /// Stored specific energy of a barotropic model at micro-density `rho` (J/kg):
+    /// `e(rho) = int_{rho_ref}^{rho} p(r)/r^2 dr`, the work `-int p dv` done on unit mass from
+    /// the reference state of [`Eos::barotropic_reference`] (module docs: conventions).
+    ///
+    /// `None` for the thermal forms (their energy is carried by the solver); `Some(Err)` for a
+    /// density outside the model's range (the same range as [`Eos::partials`]).
+    pub fn barotropic_energy(&self, rho: f64) -> Option<Result<f64, EosError>> {
+        dispatch!(self, m => m.barotropic_energy(rho))
+    }
 }
 
 impl From<IdealGas> for Eos {
@@ -344,4 +389,40 @@ pub(crate) fn finite_result(
             valid: "result must be finite (input too extreme)",
         })
     }
+}
+
+/// `expm1(x) - x = x^2/2! + x^3/3! + ...`, without the cancellation of the difference for small
+/// `|x|` (series below 0.2: 14 terms, truncation under 1e-19 of the sum).
+pub(crate) fn expm1_minus_x(x: f64) -> f64 {
+    if x.abs() < 0.2 {
+        // Horner in x of sum_{k=2}^{15} x^k / k!
+        let mut s = 0.0;
+        for k in (2..=15).rev() {
+            s = (s + 1.0) * x / k as f64;
+        }
+        s * x
+    } else {
+        x.exp_m1() - x
+    }
+}
+
+/// `int_{rho_ref}^{rho} p(r)/r^2 dr` for the power law `p = b [(rho/rho_ref)^n - 1] + p_ref`
+/// (Tait; the gas isentropes with `b = p_ref + p_inf`, `n = gamma`):
+/// `b/(rho_ref (n-1)) [(rho/rho_ref)^(n-1) - 1] + (p_ref - b)(1/rho_ref - 1/rho)`, written with
+/// `s = ln(rho/rho_ref)` as
+/// `b/rho_ref [E((n-1) s)/(n-1) + E(-s)] - p_ref/rho_ref expm1(-s)`, `E(x) = expm1(x) - x`,
+/// whose bracket (the elastic part, `n s^2/2` to leading order) has no cancellation.
+pub(crate) fn power_law_energy(
+    model: &'static str,
+    rho_ref: f64,
+    b: f64,
+    n: f64,
+    p_ref: f64,
+    rho: f64,
+) -> Result<f64, EosError> {
+    check_density(model, rho)?;
+    let s = (rho / rho_ref).ln();
+    let elastic = b / rho_ref * (expm1_minus_x((n - 1.0) * s) / (n - 1.0) + expm1_minus_x(-s));
+    let reference_work = -p_ref / rho_ref * (-s).exp_m1();
+    finite_result(model, "stored energy", elastic + reference_work)
 }

@@ -8,13 +8,22 @@
 //!
 //! Sound speed `c^2 = gamma (p + p_inf)/rho` in both forms.
 //!
+//! **Stored energy of the isentrope** (from `rho_ref`):
+//! `e(rho) = int_{rho_ref}^{rho} p/r^2 dr = (p + gamma p_inf)/((gamma - 1) rho)
+//! - (p_ref + gamma p_inf)/((gamma - 1) rho_ref)`, i.e. the thermal form's energy along the
+//! isentrope, measured from the reference state (the Tait form with `B = p_ref + p_inf`,
+//! `n = gamma`, evaluated without cancellation).
+//!
 //! **Valid range and tension:** the model holds for `p > -p_inf` (c^2 > 0); tension down to
 //! `-p_inf` is allowed (water with p_inf = 6e8 Pa accepts p = -100 MPa), at and below `-p_inf`
 //! every function returns [`EosError::OutOfRange`]. In the thermal form `e > 0` is also required
 //! for the density inversion. A physical cavitation cut-off (vapour pressure) is a solver choice,
 //! not part of this model.
 
-use super::{Closure, PressurePartials, check_density, check_finite, check_param, finite_result};
+use super::{
+    Closure, PressurePartials, check_density, check_finite, check_param, finite_result,
+    power_law_energy,
+};
 use crate::error::EosError;
 
 /// Stiffened-gas parameters.
@@ -160,6 +169,24 @@ impl StiffenedGas {
         let rho = finite_result(self.name(), "density", rho)?;
         check_density(self.name(), rho)?;
         Ok(rho)
+    }
+
+    /// Stored specific energy of the isentropic form, `int_{rho_ref}^{rho} p/r^2 dr` (J/kg,
+    /// module docs); `None` for the thermal form.
+    pub(crate) fn barotropic_energy(&self, rho: f64) -> Option<Result<f64, EosError>> {
+        match self.closure {
+            Closure::Energy => None,
+            Closure::Isentrope { rho_ref, p_ref } => Some(self.partials(rho, 0.0).and_then(|_| {
+                power_law_energy(
+                    self.name(),
+                    rho_ref,
+                    p_ref + self.p_inf,
+                    self.gamma,
+                    p_ref,
+                    rho,
+                )
+            })),
+        }
     }
 
     /// Temperature `T = (e - p_inf/rho)/cv` (thermal form only).

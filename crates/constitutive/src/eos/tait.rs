@@ -7,8 +7,14 @@
 //! **Valid range and tension:** every `rho > 0`, i.e. every `p > p0 - B`; tension is allowed
 //! down to (excluding) `p0 - B` (about -331 MPa for the water set), where the density goes to
 //! zero. At or below `p0 - B` every function returns [`EosError::OutOfRange`].
+//!
+//! **Stored energy** (from `rho0`): `e(rho) = int_{rho0}^{rho} p/r^2 dr =
+//! B/(rho0 (n-1)) [(rho/rho0)^(n-1) - 1] + (p0 - B)(1/rho0 - 1/rho)`; for small
+//! `x = rho/rho0 - 1` it is `p0 x/rho0 + (c0^2/2 - p0/rho0) x^2 + O(x^3)`.
 
-use super::{PressurePartials, check_density, check_finite, check_param, finite_result};
+use super::{
+    PressurePartials, check_density, check_finite, check_param, finite_result, power_law_energy,
+};
 use crate::error::EosError;
 
 /// Tait parameters.
@@ -89,6 +95,14 @@ impl Tait {
         let rho = finite_result(NAME, "density", self.rho0 * x.powf(1.0 / self.n))?;
         check_density(NAME, rho)?;
         Ok(rho)
+    }
+
+    /// Stored specific energy `int_{rho0}^{rho} p/r^2 dr` (J/kg), see the module docs.
+    pub(crate) fn barotropic_energy(&self, rho: f64) -> Option<Result<f64, EosError>> {
+        Some(
+            self.partials(rho, 0.0)
+                .and_then(|_| power_law_energy(NAME, self.rho0, self.b, self.n, self.p0, rho)),
+        )
     }
 
     pub(crate) fn temperature(&self, _rho: f64, _e: f64) -> Result<f64, EosError> {
