@@ -9,8 +9,78 @@
 //! advected out, and the pressure work on the outside (`ice::BoundaryOutflow`), so the mass
 //! balance `M - M0 + M_out` stays exact with open faces too.
 //!
+//! Internal energy of the Eulerian fluids: with the energy equation, the carried energy
+//! (for a barotropic material in such a run it holds the `-p dV` work done on it, and its share
+//! of the dissipated heat); without it (every fluid barotropic), the compression energy their
+//! equations of state store, `sum m_k e_k(rho_k)` over cells and materials with
+//! `e(rho) = int_{rho_ref}^{rho} p/r^2 dr` ([`constitutive::Eos::barotropic_energy`], measured
+//! from each EOS's reference density and including the work against its reference pressure)
+//! at the carried density `rho_k = m_k / V_k` ([`barotropic_fluid_energy`]).
+//!
+//! What is left of the energy after the named sources is reported as dissipated, not stored:
+//! a barotropic fluid cannot hold the heat its shocks, its advection (mixing of states) and
+//! the inelastic momentum exchange make, and the energy equation does not heat the fluid for
+//! the exchange in cells holding Lagrangian material; physically it is `<= 0`. A positive
+//! remainder is energy created, an error, and the summary shows it as such. (A negative
+//! numerical error cannot be told apart from dissipation.)
+//!
 //! Not counted: the boundary impulse and outflow of non-Cartesian (1D curvilinear)
 //! geometry, and the pressure work on open faces in barotropic runs (no energy equation).
+
+/// The compression energy the barotropic Eulerian materials store (see
+/// [`barotropic_fluid_energy`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BarotropicFluidEnergy {
+    /// `sum m_k e_k(m_k / V_k)` over cells and barotropic materials (J).
+    pub energy: f64,
+    /// Entries (cell, material) left out because their carried density is outside the
+    /// material's EOS range (or not finite); traces are left out without being counted.
+    pub out_of_range: usize,
+}
+
+/// `sum m_k e_k(rho_k)` over the cells and the barotropic Eulerian materials of `ice`, with
+/// `e` the stored specific energy of the material's EOS ([`constitutive::Eos::barotropic_energy`])
+/// at the carried density `rho_k = m_k / V_k` (mass over carried volume, the density the
+/// time-step limit uses). Fixed-order sum.
+///
+/// Left out: empty entries, traces (mass at most 1e-12 of the cell's largest Eulerian mass,
+/// or carried volume at most 1e-6 of the cell: they carry nothing, and their round-off density
+/// means nothing), and, counted in `out_of_range`, entries whose density the EOS rejects.
+/// Thermal materials are skipped (their energy is the carried one). Never NaN, never panics.
+pub fn barotropic_fluid_energy(ice: &ice::IceSolver) -> BarotropicFluidEnergy {
+    let nm = ice.num_materials();
+    let st = &ice.state;
+    let lay = ice.layout();
+    let mut out = BarotropicFluidEnergy::default();
+    if !ice.materials().iter().any(|m| m.eos.is_barotropic()) {
+        return out;
+    }
+    for c in 0..lay.num_cells() {
+        let masses = &st.mass[c * nm..(c + 1) * nm];
+        let m_cell = masses.iter().copied().fold(0.0, f64::max);
+        let v_cell = lay.volume(c);
+        for (k, &m) in masses.iter().enumerate() {
+            let v = st.volume[c * nm + k];
+            if !(m > 1e-12 * m_cell) || (v >= 0.0 && v <= 1e-6 * v_cell) {
+                continue;
+            }
+            let eos = &ice.materials()[k].eos;
+            match eos.barotropic_energy(m / v) {
+                None => {}
+                Some(Ok(e)) if (m * e).is_finite() => out.energy += m * e,
+                Some(r) => {
+                    out.out_of_range += 1;
+                    tracing::debug!(
+                        "stored energy of '{}' in cell {:?} left out: mass {m:e} kg, volume {v:e} m^3: {r:?}",
+                        ice.materials()[k].name,
+                        lay.coords(c)
+                    );
+                }
+            }
+        }
+    }
+    out
+}
 
 /// Totals of a simulation at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -21,8 +91,9 @@ pub struct Totals {
     pub momentum: [f64; 3],
     /// Total kinetic energy (J).
     pub kinetic_energy: f64,
-    /// Total internal energy (J): stored and dissipated strain energy of solids, and the
-    /// thermal energy of the fluids when carried.
+    /// Total internal energy (J): stored and dissipated strain energy of solids, the
+    /// fluids' carried energy with the energy equation, or without it the compression energy
+    /// their barotropic equations of state store (module docs).
     pub internal_energy: f64,
 }
 
@@ -139,17 +210,28 @@ impl ConservationLedger {
         })
     }
 
-    /// `E - E0 - gravity work + outflow` (numerical dissipation, and what is not counted:
-    /// see the module docs).
+    /// `E - E0 - gravity work + outflow`: the energy not accounted for by the named sources
+    /// (dissipation that no material stores when `<= 0`, energy created, an error, when
+    /// `> 0`; and what is not counted: see the module docs).
     pub fn energy_imbalance(&self) -> f64 {
         self.current.energy() - self.initial.energy() - self.gravity_work + self.outflow.energy
+    }
+
+    /// The energy dissipated and not stored, `min(energy_imbalance, 0)` (<= 0).
+    pub fn energy_dissipated(&self) -> f64 {
+        self.energy_imbalance().min(0.0)
+    }
+
+    /// The energy created, `max(energy_imbalance, 0)`: zero unless something is wrong.
+    pub fn energy_created(&self) -> f64 {
+        self.energy_imbalance().max(0.0)
     }
 
     /// A few lines for the run summary.
     pub fn summary(&self) -> String {
         let p = self.momentum_imbalance();
         format!(
-            "conservation over {} steps:\n  mass     {:.12e} kg (initial {:.12e}, out through open faces {:.6e}, relative imbalance {:.2e}, largest {:.2e})\n  momentum [{:.6e}, {:.6e}, {:.6e}] kg m/s; gravity impulse [{:.6e}, {:.6e}, {:.6e}]; boundary impulse [{:.6e}, {:.6e}, {:.6e}]; vertex constraints [{:.6e}, {:.6e}, {:.6e}]; out through open faces [{:.6e}, {:.6e}, {:.6e}]; imbalance [{:.3e}, {:.3e}, {:.3e}]\n  energy   {:.6e} J (kinetic {:.6e}, internal {:.6e}; initial {:.6e}); gravity work {:.6e}; out through open faces {:.6e}; imbalance {:.3e}",
+            "conservation over {} steps:\n  mass     {:.12e} kg (initial {:.12e}, out through open faces {:.6e}, relative imbalance {:.2e}, largest {:.2e})\n  momentum [{:.6e}, {:.6e}, {:.6e}] kg m/s; gravity impulse [{:.6e}, {:.6e}, {:.6e}]; boundary impulse [{:.6e}, {:.6e}, {:.6e}]; vertex constraints [{:.6e}, {:.6e}, {:.6e}]; out through open faces [{:.6e}, {:.6e}, {:.6e}]; imbalance [{:.3e}, {:.3e}, {:.3e}]\n  energy   {:.6e} J (kinetic {:.6e}, internal {:.6e}; initial {:.6e}); gravity work {:.6e}; out through open faces {:.6e}; dissipated, not stored {:.3e} (heat of shocks, advection and the inelastic exchange that no material carries; <= 0); imbalance {:.3e}{}",
             self.steps,
             self.current.mass,
             self.initial.mass,
@@ -180,7 +262,13 @@ impl ConservationLedger {
             self.initial.energy(),
             self.gravity_work,
             self.outflow.energy,
-            self.energy_imbalance(),
+            self.energy_dissipated(),
+            self.energy_created(),
+            if self.energy_created() > 0.0 {
+                " (energy created: an error)"
+            } else {
+                ""
+            },
         )
     }
 }

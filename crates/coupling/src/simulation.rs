@@ -528,7 +528,8 @@ impl Simulation {
                 momentum: ice.total_momentum(),
                 kinetic_energy: ke,
                 internal_energy: if st.energy.is_empty() {
-                    0.0
+                    // barotropic fluids: the compression energy their EOS stores
+                    crate::conservation::barotropic_fluid_energy(ice).energy
                 } else {
                     ice.total_energy() - ke
                 },
