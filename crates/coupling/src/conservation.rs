@@ -342,6 +342,36 @@ mod tests {
     }
 
     #[test]
+    fn the_remainder_is_named_dissipated_or_created() {
+        // 10 J of which 1 J is lost: dissipated, no imbalance; then 1 J too much: created
+        let at = |ke: f64| Totals {
+            mass: 1.0,
+            kinetic_energy: ke,
+            internal_energy: 4.0,
+            ..Default::default()
+        };
+        let mut l = ConservationLedger::new(at(6.0));
+        let out = ice::BoundaryOutflow::default();
+        l.record(0.1, [0.0; 3], [0.0; 3], [0.0; 3], out, at(5.0));
+        assert_eq!(l.energy_dissipated(), -1.0);
+        assert_eq!(l.energy_created(), 0.0);
+        let s = l.summary();
+        assert!(s.contains("dissipated, not stored -1.000e0"), "{s}");
+        assert!(
+            s.contains("imbalance 0.000e0") && !s.contains("energy created"),
+            "{s}"
+        );
+        l.record(0.1, [0.0; 3], [0.0; 3], [0.0; 3], out, at(7.0));
+        assert_eq!(l.energy_dissipated(), 0.0);
+        assert_eq!(l.energy_created(), 1.0);
+        let s = l.summary();
+        assert!(
+            s.contains("imbalance 1.000e0 (energy created: an error)"),
+            "{s}"
+        );
+    }
+
+    #[test]
     fn mass_drift_is_seen() {
         let mut l = ConservationLedger::new(Totals {
             mass: 1.0,

@@ -260,3 +260,141 @@ fn an_acoustic_pulse_keeps_kinetic_plus_compression_energy_less_what_the_scheme_
         last = Some(p.remainder);
     }
 }
+
+struct Slug {
+    steps: usize,
+    /// Kinetic energy at its largest (J) and when.
+    max_kinetic: f64,
+    t_max_kinetic: f64,
+    /// Change of the air's and the water's stored energy from the start to the time of the
+    /// largest kinetic energy (J).
+    air_stored_change: f64,
+    water_stored_change: f64,
+    /// The ledger's remainder at that time and at the end (J).
+    remainder_at_max: f64,
+    remainder: f64,
+    /// Largest growth of the total in one step (J).
+    max_created: f64,
+}
+
+/// A slug of Tait water (x in [0.03, 0.05] m) between air at `p_left` (left, x < 0.03) and air
+/// at 1 atm (right), both on the isentrope through (1.2 kg/m^3, 1 atm), walls at both ends of
+/// the 0.1 m tube, on `n` cells, run to `t_end`.
+fn water_slug(n: usize, p_left: f64, t_end: f64) -> Slug {
+    let grid = Grid::new([0.0; 3], [0.1, 0.01, 0.01], [n, 1, 1]).unwrap();
+    let b = Boundaries::uniform(BoundaryKind::Wall);
+    let water = Eos::Tait(Tait::water());
+    let air = Eos::IdealGas(IdealGas::air_isentrope(1.2, P_ATM));
+    let mut ice = IceSolver::new(
+        &grid,
+        b,
+        vec![
+            FluidMaterial::new("water", water),
+            FluidMaterial::new("air", air),
+        ],
+        barotropic(),
+    )
+    .unwrap();
+    ice.initialize(|x| {
+        let in_water = x[0] > 0.03 && x[0] < 0.05;
+        CellInit {
+            pressure: if x[0] < 0.03 { p_left } else { P_ATM },
+            materials: vec![
+                still(if in_water { 1.0 } else { 0.0 }),
+                still(if in_water { 0.0 } else { 1.0 }),
+            ],
+        }
+    })
+    .unwrap();
+    let mut sim = SimulationBuilder::new(grid, b).ice(ice).build().unwrap();
+    let stored = |sim: &coupling::Simulation, k: usize| {
+        let ice = sim.ice.as_ref().unwrap();
+        let mut only = ice.clone();
+        for c in 0..ice.layout().num_cells() {
+            only.state.mass[2 * c + 1 - k] = 0.0;
+        }
+        barotropic_fluid_energy(&only).energy
+    };
+    let (air0, water0) = (stored(&sim, 1), stored(&sim, 0));
+    let mut out = Slug {
+        steps: 0,
+        max_kinetic: 0.0,
+        t_max_kinetic: 0.0,
+        air_stored_change: 0.0,
+        water_stored_change: 0.0,
+        remainder_at_max: 0.0,
+        remainder: 0.0,
+        max_created: f64::MIN,
+    };
+    let mut before = sim.totals().energy();
+    while sim.time() < t_end * (1.0 - 1e-12) {
+        sim.step_towards(t_end).unwrap();
+        let t = sim.totals();
+        out.max_created = out.max_created.max(t.energy() - before);
+        before = t.energy();
+        if t.kinetic_energy > out.max_kinetic {
+            out.max_kinetic = t.kinetic_energy;
+            out.t_max_kinetic = sim.time();
+            out.air_stored_change = stored(&sim, 1) - air0;
+            out.water_stored_change = stored(&sim, 0) - water0;
+            out.remainder_at_max = sim.ledger().energy_imbalance();
+        }
+    }
+    out.steps = sim.steps();
+    out.remainder = sim.ledger().energy_imbalance();
+    out
+}
+
+fn check_slug(n: usize, t_end: f64) {
+    let s = water_slug(n, 5.0 * P_ATM, t_end);
+    println!(
+        "verify: coupling barotropic ledger, water slug between air at 5 and 1 atm N = {n}: \
+         {} steps, largest kinetic {:.5e} J at {:.3e} s, air stored energy change {:.5e} J, \
+         water {:.3e} J, remainder {:.3e} J ({:.2e} of the kinetic energy), at {:.1e} s \
+         {:.3e} J, largest growth in a step {:.1e} J",
+        s.steps,
+        s.max_kinetic,
+        s.t_max_kinetic,
+        s.air_stored_change,
+        s.water_stored_change,
+        s.remainder_at_max,
+        s.remainder_at_max / s.max_kinetic,
+        t_end,
+        s.remainder,
+        s.max_created
+    );
+    // the slug takes up the air's energy: about 0.42 J, the largest kinetic energy a
+    // quarter period in (1.69 ms)
+    assert!(s.max_kinetic > 0.4, "{}", s.max_kinetic);
+    assert!(s.t_max_kinetic > 1.5e-3 && s.t_max_kinetic < 1.8e-3);
+    assert!(-s.air_stored_change > 0.99 * s.max_kinetic);
+    // without the air's stored energy the ledger would show the slug's kinetic energy as
+    // created; with it, what is left is dissipation
+    assert!(
+        s.remainder_at_max <= 0.0 && s.remainder <= 0.0,
+        "{}",
+        s.remainder
+    );
+    assert!(
+        -s.remainder_at_max < 2e-3 * s.max_kinetic,
+        "{}",
+        s.remainder_at_max
+    );
+    assert!(s.max_created < 1e-7 * s.max_kinetic, "{}", s.max_created);
+}
+
+#[test]
+fn a_water_slug_takes_up_the_compression_energy_of_the_air_that_pushes_it() {
+    // Measured, N = 100 (1 mm cells), to 1.8 ms: the air's stored energy falls by 0.41995 J,
+    // the slug's kinetic energy peaks at 0.41971 J at 1.686 ms, the water stores 1.8e-5 J,
+    // the ledger's remainder is -2.3e-4 J (5.4e-4 of the kinetic energy: the mixed cells at
+    // the two interfaces and the weak shocks of the start); single steps add at most 4e-9 J.
+    // N = 200 (verify_): remainder 2.7e-4 of the kinetic energy (first order).
+    check_slug(100, 1.8e-3);
+}
+
+#[test]
+#[ignore = "full size: cargo xtask verify"]
+fn verify_water_slug_energy_ledger() {
+    check_slug(200, 3e-3);
+}
