@@ -9,14 +9,18 @@
 //!   stays constant to a small, measured dissipation that falls with the resolution;
 //! - a column of compressed air (isentropic) pushing a column of water (Tait) between walls:
 //!   the air's stored energy becomes the water's kinetic energy, balanced to a measured
-//!   dissipation at the mixed interface.
-use constitutive::{Eos, IdealGas, MieGruneisen, Tait};
+//!   dissipation at the mixed interface;
+//! - a steel piston (MPM) running into a column of isentropic air closed by a wall: the
+//!   piston's kinetic energy becomes the air's compression energy and comes back as the air
+//!   pushes it out again; the remainder is what the coupled step dissipates.
+mod common;
+use common::{P_ATM, coupled_with, solid_box, solid_eos, solid_material};
+use constitutive::{Closure, Eos, IdealGas, MieGruneisen, SolidModel, Tait};
 use coupling::SimulationBuilder;
 use coupling::conservation::barotropic_fluid_energy;
 use grid::{Boundaries, BoundaryKind, Grid};
-use ice::{CellInit, FluidMaterial, IceConfig, IceSolver, MaterialInit};
-
-const P_ATM: f64 = 101_325.0;
+use ice::{CellInit, FluidMaterial, IceConfig, IceSolver, MaterialInit, MomentumExchange};
+use mpm::DomainFaces;
 
 /// `int_a^b p(r)/r^2 dr` by composite Simpson with 2000 intervals (independent of the
 /// closed forms; relative error far below 1e-12 on these smooth integrands).
@@ -397,4 +401,138 @@ fn a_water_slug_takes_up_the_compression_energy_of_the_air_that_pushes_it() {
 #[ignore = "full size: cargo xtask verify"]
 fn verify_water_slug_energy_ledger() {
     check_slug(200, 3e-3);
+}
+
+struct Piston {
+    steps: usize,
+    /// The piston's kinetic energy at the start (J) and its smallest over the run.
+    ke0: f64,
+    min_ke: f64,
+    /// The air's stored energy at its largest, less at the start (J).
+    max_stored_gain: f64,
+    /// The piston's speed at the end (m/s, negative: pushed back).
+    final_speed: f64,
+    /// The ledger's remainder at the end (J).
+    remainder: f64,
+    /// Largest growth of the total in one step (J).
+    max_created: f64,
+}
+
+/// A 4 cm piston of steel's density (7850 kg/m^3; Young's modulus 2 GPa, a hundredth of
+/// steel's, so that its wave speed does not make the step tiny: still 14000 times the air's
+/// bulk modulus) at 10 m/s (from x = 0.2 m) into 0.5 m of air at 1 atm closed by a wall, air
+/// at 1 atm behind it too (the isentrope through 1.2 kg/m^3, 1 atm), walls at both ends,
+/// infinite exchange, cells of `h`; run to `t_end`.
+fn piston_into_air(h: f64, t_end: f64) -> Piston {
+    let (behind, thick, h0) = (0.2, 0.04, 0.5);
+    let n = ((behind + thick + h0) / h).round() as usize;
+    let grid = Grid::from_spacing([0.0; 3], [h, h, h], [n, 1, 1]).unwrap();
+    let steel = SolidModel::elastic(2e9, 0.29).unwrap();
+    let rho = 7850.0;
+    let faces = DomainFaces::free().with_inactive_axes_symmetric(&grid);
+    let body = solid_box(
+        &grid,
+        [behind, 0.0, 0.0],
+        [behind + thick, h, h],
+        rho,
+        steel,
+        [10.0, 0.0, 0.0],
+        P_ATM,
+        faces,
+    );
+    let solid = solid_material("piston", body, solid_eos(&steel, rho));
+    let gas = Eos::IdealGas(
+        IdealGas::new(
+            1.4,
+            718.0,
+            Closure::Isentrope {
+                rho_ref: 1.2,
+                p_ref: P_ATM,
+            },
+        )
+        .unwrap(),
+    );
+    let config = IceConfig {
+        thermal: false,
+        exchange: MomentumExchange::Infinite,
+        ..IceConfig::default()
+    };
+    let b = Boundaries::uniform(BoundaryKind::Wall);
+    let mut sim = coupled_with(
+        &grid,
+        b,
+        gas,
+        config,
+        solid,
+        |_| P_ATM,
+        [0.0; 3],
+        coupling::SolidToCells::ShapeFunctions,
+    );
+    let ke0 = sim.solids[0].body.points.kinetic_energy();
+    let stored0 = barotropic_fluid_energy(sim.ice.as_ref().unwrap()).energy;
+    let (mut min_ke, mut max_stored_gain) = (ke0, 0.0f64);
+    let (mut before, mut max_created) = (sim.totals().energy(), f64::MIN);
+    while sim.time() < t_end * (1.0 - 1e-12) {
+        sim.step_towards(t_end).unwrap();
+        let e = sim.totals().energy();
+        max_created = max_created.max(e - before);
+        before = e;
+        min_ke = min_ke.min(sim.solids[0].body.points.kinetic_energy());
+        let stored = barotropic_fluid_energy(sim.ice.as_ref().unwrap()).energy;
+        max_stored_gain = max_stored_gain.max(stored - stored0);
+    }
+    let pts = &sim.solids[0].body.points;
+    Piston {
+        steps: sim.steps(),
+        ke0,
+        min_ke,
+        max_stored_gain,
+        final_speed: pts.momentum()[0] / pts.total_mass(),
+        remainder: sim.ledger().energy_imbalance(),
+        max_created,
+    }
+}
+
+fn check_piston(h: f64) -> Piston {
+    let p = piston_into_air(h, 0.06);
+    println!(
+        "verify: coupling barotropic ledger, piston into air h = {h} m: {} steps, piston \
+         kinetic energy {:.4e} J (smallest {:.1e}), air stored energy gain at most {:.4e} J, \
+         speed at 60 ms {:.3} m/s, remainder {:.3e} J ({:.2e} of the piston's kinetic \
+         energy), largest growth in a step {:.1e} J",
+        p.steps,
+        p.ke0,
+        p.min_ke,
+        p.max_stored_gain,
+        p.final_speed,
+        p.remainder,
+        p.remainder / p.ke0,
+        p.max_created
+    );
+    // the piston stops (its energy is in the air), and the air throws it back
+    assert!(p.min_ke < 1e-3 * p.ke0, "{}", p.min_ke);
+    assert!(p.max_stored_gain > 0.95 * p.ke0, "{}", p.max_stored_gain);
+    assert!(p.final_speed < -9.0, "{}", p.final_speed);
+    assert!(p.remainder <= 0.0, "energy created: {}", p.remainder);
+    // single steps are not all dissipative in the coupled step: measured up to 1.7e-5 (1 cm)
+    // and 5e-6 (5 mm) of the piston's energy gained in one step, against a total loss a
+    // thousand times larger
+    assert!(p.max_created < 1e-4 * p.ke0, "{}", p.max_created);
+    p
+}
+
+#[test]
+fn a_piston_bouncing_off_an_air_column_gives_back_its_energy_less_the_dissipated() {
+    // Measured: the piston comes back at 9.878 m/s (1 cm cells) and 9.931 m/s (5 mm,
+    // verify_); the ledger's remainder is -1.74e-2 and -6.9e-3 of its kinetic energy (the
+    // air stores at most 0.990 and 0.9955 of it): about first order in the cell size.
+    let p = check_piston(0.01);
+    assert!(-p.remainder < 3e-2 * p.ke0, "{}", p.remainder);
+}
+
+#[test]
+#[ignore = "full size: cargo xtask verify"]
+fn verify_piston_into_air_energy_ledger() {
+    let p = check_piston(0.005);
+    assert!(-p.remainder < 1e-2 * p.ke0, "{}", p.remainder);
 }
