@@ -61,7 +61,7 @@ pub fn barotropic_fluid_energy(ice: &ice::IceSolver) -> BarotropicFluidEnergy {
         let v_cell = lay.volume(c);
         for (k, &m) in masses.iter().enumerate() {
             let v = st.volume[c * nm + k];
-            if !(m > 1e-12 * m_cell) || (v >= 0.0 && v <= 1e-6 * v_cell) {
+            if m.is_nan() || m <= 1e-12 * m_cell || (v >= 0.0 && v <= 1e-6 * v_cell) {
                 continue;
             }
             let eos = &ice.materials()[k].eos;

@@ -101,7 +101,7 @@ fn the_totals_hold_the_compression_energy_of_each_barotropic_fluid() {
         "{got:?} vs {want}"
     );
     assert_eq!(got.out_of_range, 0);
-    let sim = SimulationBuilder::new(grid.clone(), Boundaries::uniform(BoundaryKind::Wall))
+    let sim = SimulationBuilder::new(grid, Boundaries::uniform(BoundaryKind::Wall))
         .ice(ice.clone())
         .build()
         .unwrap();
