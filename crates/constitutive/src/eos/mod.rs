@@ -29,9 +29,11 @@
 //!   (zero only at `rho_ref`) plus the work against the reference pressure, `p_ref dV` per unit
 //!   mass, which is negative for expansion. The split matters only for the reading of one
 //!   number: an energy account uses differences of `sum m e`, and in a closed domain whose
-//!   fluids keep their total volume the `p_ref` parts of those differences cancel;
+//!   fluids share one `p_ref` and keep their total volume the `p_ref` parts of those
+//!   differences cancel;
 //! - closed forms with the cancellation near `rho_ref` removed (`expm1`, `ln_1p` and short
-//!   series), accurate to a few ulps of the elastic part at any amplitude. Thermal forms have
+//!   series), so the elastic part keeps its accuracy at small strains (tests: 1e-12 of the
+//!   scale against a quadrature, and `c^2 x^2/2` at strains `x` of 1e-9). Thermal forms have
 //!   none (`None`): their energy is a state variable.
 
 mod ideal_gas;
