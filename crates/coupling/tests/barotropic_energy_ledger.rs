@@ -219,7 +219,11 @@ fn an_acoustic_pulse_keeps_kinetic_plus_compression_energy_less_what_the_scheme_
     // 2 m of travel. Measured (one round trip, CFL 0.4, explicit pressure, second-order
     // advection): the scheme dissipates 72%, 59%, 43% of the pulse's energy on 100, 200,
     // 400 cells (5, 10, 20 cells per half-width), the peak falling to 0.36, 0.49, 0.62 of
-    // its initial value: the ICE step's acoustic damping, about first order in dx. Asserted:
+    // its initial value. It is the time step that sets it, not the cells: 100 cells at CFL
+    // 0.2 and 0.1 lose 58.5% and 43.3%, as 200 and 400 cells do at 0.4 (and first-order
+    // advection changes nothing): the explicit pressure step's acoustic damping, tending to
+    // first order in dt (the logarithm of the energy kept falls by 1.46 and 1.55 per halving
+    // of dt). Asserted:
     // - kinetic and compression energy trade places (kinetic energy peaks at about half of
     //   the available energy, and is back to under 1e-3 of it when the halves meet again):
     //   without the stored energy the ledger would miss half of the pulse's energy;
