@@ -138,32 +138,96 @@ impl SolidPoints {
 
     /// Reorders the points by the flat index of their cell (stable), for memory locality of
     /// the transfers. Points outside the grid go last.
+    ///
+    /// A counting sort by cell (the order of a stable sort by cell), then the permutation
+    /// applied in place, cycle by cycle, to every array at once: no array is reallocated
+    /// (a large fresh allocation costs a page fault per page on its first write).
     pub fn sort_by_cell(&mut self, lat: &Lattice) {
         let n = self.len();
-        let mut keys: Vec<(usize, u32)> = (0..n)
-            .map(|p| {
-                (
-                    lat.cell_of(self.position[p]).unwrap_or(usize::MAX),
-                    p as u32,
-                )
-            })
+        let ncell = lat.cells[0] * lat.cells[1] * lat.cells[2];
+        let cell: Vec<usize> = self
+            .position
+            .iter()
+            .map(|x| lat.cell_of(*x).unwrap_or(ncell))
             .collect();
-        keys.sort_unstable();
-        if keys.iter().enumerate().all(|(i, k)| k.1 as usize == i) {
+        if cell.is_sorted() {
             return;
         }
-        let perm: Vec<usize> = keys.iter().map(|k| k.1 as usize).collect();
-        fn apply<T: Copy>(v: &mut Vec<T>, perm: &[usize]) {
-            let new: Vec<T> = perm.iter().map(|&p| v[p]).collect();
-            *v = new;
+        // perm[i]: the point that goes to place i
+        let mut next = vec![0usize; ncell + 2];
+        for &c in &cell {
+            next[c + 1] += 1;
         }
-        apply(&mut self.mass, &perm);
-        apply(&mut self.volume, &perm);
-        apply(&mut self.position, &perm);
-        apply(&mut self.velocity, &perm);
-        apply(&mut self.stress, &perm);
-        apply(&mut self.deformation_gradient, &perm);
-        apply(&mut self.history, &perm);
-        apply(&mut self.internal_energy, &perm);
+        for c in 0..=ncell {
+            next[c + 1] += next[c];
+        }
+        let mut perm = vec![0usize; n];
+        for (p, &c) in cell.iter().enumerate() {
+            perm[next[c]] = p;
+            next[c] += 1;
+        }
+        drop(cell);
+        drop(next);
+        let mut done = vec![false; n];
+        for i in 0..n {
+            if done[i] || perm[i] == i {
+                continue;
+            }
+            // the cycle through i: each place takes the point of the next place
+            let held = self.point_record(i);
+            let mut j = i;
+            loop {
+                done[j] = true;
+                let k = perm[j];
+                if k == i {
+                    self.set_point_record(j, held);
+                    break;
+                }
+                let moved = self.point_record(k);
+                self.set_point_record(j, moved);
+                j = k;
+            }
+        }
     }
+
+    /// Everything of point `p`.
+    #[inline]
+    fn point_record(&self, p: usize) -> PointRecord {
+        PointRecord {
+            mass: self.mass[p],
+            volume: self.volume[p],
+            position: self.position[p],
+            velocity: self.velocity[p],
+            stress: self.stress[p],
+            deformation_gradient: self.deformation_gradient[p],
+            history: self.history[p],
+            internal_energy: self.internal_energy[p],
+        }
+    }
+
+    /// Sets everything of point `p`.
+    #[inline]
+    fn set_point_record(&mut self, p: usize, r: PointRecord) {
+        self.mass[p] = r.mass;
+        self.volume[p] = r.volume;
+        self.position[p] = r.position;
+        self.velocity[p] = r.velocity;
+        self.stress[p] = r.stress;
+        self.deformation_gradient[p] = r.deformation_gradient;
+        self.history[p] = r.history;
+        self.internal_energy[p] = r.internal_energy;
+    }
+}
+
+/// The data of one point (for moving points between places).
+#[derive(Clone, Copy)]
+struct PointRecord {
+    mass: f64,
+    volume: f64,
+    position: Vec3,
+    velocity: Vec3,
+    stress: Sym3,
+    deformation_gradient: Mat3,
+    history: PointHistory,
+    internal_energy: f64,
 }
