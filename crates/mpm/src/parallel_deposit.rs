@@ -16,6 +16,9 @@ use crate::tensor3::Vec3;
 /// Cells per slab along the slab axis.
 pub const SLAB_WIDTH: usize = 4;
 
+/// Points per block of the binning pass.
+const BIN_BLOCK: usize = 8192;
+
 /// Something summed at the vertices.
 pub trait Accumulator: Copy + Default + Send + Sync {
     /// `self += other`.
@@ -32,6 +35,10 @@ pub struct SlabPartition {
     order: Vec<u32>,
     start: Vec<usize>,
     slab_of: Vec<u32>,
+    /// Per slab, the inclusive vertex range per axis that its binned points reach (their
+    /// cells, widened by the halo; `[1, 0]`, empty, on every axis for a slab without
+    /// points): the extent of the slab's buffer in [`SlabPartition::deposit_pairs`].
+    reach: Vec<[[usize; 2]; 3]>,
 }
 
 impl SlabPartition {
@@ -60,6 +67,7 @@ impl SlabPartition {
             order: Vec::new(),
             start: vec![0; n_slabs + 1],
             slab_of: Vec::new(),
+            reach: vec![[[1, 0]; 3]; n_slabs],
         }
     }
 
@@ -114,17 +122,75 @@ impl SlabPartition {
         let a = self.axis;
         let n = positions.len();
         self.slab_of.resize(n, 0);
-        let lo = lat.lower[a];
-        let inv = lat.inv_h[a];
         let last = self.n_slabs - 1;
-        self.slab_of
-            .par_iter_mut()
-            .zip(positions.par_iter())
-            .for_each(|(s, x)| {
-                let r = (x[a] - lo) * inv;
-                let c = if r > 0.0 { r as u32 as usize } else { 0 };
-                *s = (c / SLAB_WIDTH).min(last) as u32;
-            });
+        let cells = lat.cells.map(|c| c as u32);
+        // per block of points, the cell range per axis of each slab's points (cells clamped
+        // to the grid: a point outside it is skipped by the kernels); min and max, so the
+        // result does not depend on the blocks
+        let blocks: Vec<Vec<[[u32; 2]; 3]>> = self
+            .slab_of
+            .par_chunks_mut(BIN_BLOCK)
+            .zip(positions.par_chunks(BIN_BLOCK))
+            .map(|(ss, xs)| {
+                let mut reach = vec![[[u32::MAX, 0]; 3]; self.n_slabs];
+                // the range of the current run of points of one slab, in registers
+                let mut run = usize::MAX;
+                let mut lo = [u32::MAX; 3];
+                let mut hi = [0u32; 3];
+                let mut close = |run: usize, lo: &[u32; 3], hi: &[u32; 3]| {
+                    if let Some(b) = reach.get_mut(run) {
+                        for d in 0..3 {
+                            b[d][0] = b[d][0].min(lo[d]);
+                            b[d][1] = b[d][1].max(hi[d]);
+                        }
+                    }
+                };
+                for (s, x) in ss.iter_mut().zip(xs) {
+                    let c: [u32; 3] = std::array::from_fn(|d| {
+                        let r = (x[d] - lat.lower[d]) * lat.inv_h[d];
+                        if r > 0.0 {
+                            (r as u32).min(cells[d] - 1)
+                        } else {
+                            0
+                        }
+                    });
+                    let slab = (c[a] as usize / SLAB_WIDTH).min(last);
+                    *s = slab as u32;
+                    if slab != run {
+                        close(run, &lo, &hi);
+                        run = slab;
+                        lo = [u32::MAX; 3];
+                        hi = [0; 3];
+                    }
+                    for d in 0..3 {
+                        lo[d] = lo[d].min(c[d]);
+                        hi[d] = hi[d].max(c[d]);
+                    }
+                }
+                close(run, &lo, &hi);
+                reach
+            })
+            .collect();
+        for s in 0..self.n_slabs {
+            let mut lo = [u32::MAX; 3];
+            let mut hi = [0u32; 3];
+            for b in &blocks {
+                for d in 0..3 {
+                    lo[d] = lo[d].min(b[s][d][0]);
+                    hi[d] = hi[d].max(b[s][d][1]);
+                }
+            }
+            self.reach[s] = if lo[0] > hi[0] {
+                [[1, 0]; 3]
+            } else {
+                std::array::from_fn(|d| {
+                    [
+                        (lo[d] as usize).saturating_sub(self.halo),
+                        (hi[d] as usize + 1 + self.halo).min(self.nv[d] - 1),
+                    ]
+                })
+            };
+        }
         // a stable counting sort, by runs of consecutive points of one slab (the points are
         // mostly in cell order: long runs, and no counter round trip through memory per
         // point)
@@ -223,24 +289,50 @@ impl SlabPartition {
 pub type PairRecord<const NF: usize> = [[f64; 2]; NF];
 
 impl SlabPartition {
+    /// The vertex map of slab `s`'s buffer in [`SlabPartition::deposit_pairs`]: the box of
+    /// vertices its binned points reach.
+    fn reach_map(&self, s: usize) -> VertexMap {
+        let r = &self.reach[s];
+        let d: [usize; 3] = std::array::from_fn(|a| (r[a][1] + 1).saturating_sub(r[a][0]));
+        let stride = [1, d[0], d[0] * d[1]];
+        VertexMap {
+            offset: -((r[0][0] * stride[0] + r[1][0] * stride[1] + r[2][0] * stride[2]) as isize),
+            stride,
+        }
+    }
+
+    /// Length of slab `s`'s buffer in [`SlabPartition::deposit_pairs`].
+    fn reach_len(&self, s: usize) -> usize {
+        let r = &self.reach[s];
+        (0..3)
+            .map(|a| (r[a][1] + 1).saturating_sub(r[a][0]))
+            .product()
+    }
+
     /// As [`SlabPartition::deposit`] for `NF` scalar fields in [`PairRecord`]s: the kernel
-    /// adds a row's two vertices into the record of the first. The merge into `out`
-    /// (overwritten) forms each vertex's sum as, for each holding slab in increasing order,
-    /// its own part of its record plus the neighbour part of the record of the vertex
-    /// before it along x: a fixed order whatever the thread count.
-    pub fn deposit_pairs<const NF: usize, K>(
+    /// adds a row's two vertices into the record of the first. A slab's buffer spans only
+    /// the box of vertices its points reach (see [`SlabPartition::bin`]), so the kernel may
+    /// touch only the vertices of the cells of the points as binned (and their halo). The
+    /// merge forms each vertex's sum as, for each holding slab in increasing order, its own
+    /// part of its record plus the neighbour part of the record of the vertex before it
+    /// along x (a fixed order whatever the thread count; the records outside a slab's box,
+    /// all zero, are skipped), and writes `store(vertex sums)` into `out` (overwritten).
+    pub fn deposit_pairs<const NF: usize, O, K, S>(
         &self,
         buffers: &mut Vec<Vec<PairRecord<NF>>>,
-        out: &mut [[f64; NF]],
+        out: &mut [O],
         kernel: K,
+        store: S,
     ) where
+        O: Send,
         K: Fn(usize, &VertexMap, &mut [PairRecord<NF>]) + Sync,
+        S: Fn(&[f64; NF]) -> O + Sync,
     {
         buffers.resize_with(self.n_slabs, Vec::new);
         buffers.par_iter_mut().enumerate().for_each(|(s, buf)| {
             buf.clear();
-            buf.resize(self.buffer_len(s), [[0.0; 2]; NF]);
-            let map = self.map(s);
+            buf.resize(self.reach_len(s), [[0.0; 2]; NF]);
+            let map = self.reach_map(s);
             for &p in self.points(s) {
                 kernel(p as usize, &map, buf);
             }
@@ -252,36 +344,50 @@ impl SlabPartition {
                 (0..self.n_slabs)
                     .filter(|&s| {
                         let (lo, hi) = self.layers(s);
-                        lo <= a && a <= hi
+                        lo <= a && a <= hi && self.reach[s][0][0] <= self.reach[s][0][1]
                     })
-                    .map(|s| (s, self.map(s)))
+                    .map(|s| (s, self.reach_map(s)))
                     .collect()
             })
             .collect();
         let bufs: &Vec<Vec<PairRecord<NF>>> = buffers;
         let plane = nv[0] * nv[1];
+        let inside = |s: usize, i: usize, j: usize, k: usize| {
+            let r = &self.reach[s];
+            r[0][0] <= i
+                && i <= r[0][1]
+                && r[1][0] <= j
+                && j <= r[1][1]
+                && r[2][0] <= k
+                && k <= r[2][1]
+        };
         out.par_chunks_mut(plane)
             .enumerate()
             .for_each(|(k, plane_out)| {
-                for (j, row) in plane_out.chunks_mut(nv[0]).enumerate() {
-                    for slot in row.iter_mut() {
-                        *slot = [0.0; NF];
-                    }
+                let mut row = vec![[0.0; NF]; nv[0]];
+                for (j, row_out) in plane_out.chunks_mut(nv[0]).enumerate() {
+                    row.fill([0.0; NF]);
                     if axis != 0 {
                         // a whole row of vertices lies in each holding slab: vertex `i`
                         // takes, slab by slab, its own part and then the neighbour part
                         // of record `i - 1` (the sums of the loop below, row-wise)
                         let a = if axis == 1 { j } else { k };
                         for (s, map) in &holders[a] {
-                            let first = map.index(0, j, k);
-                            let src = &bufs[*s][first..first + nv[0]];
-                            if let (Some(slot), Some(here)) = (row.first_mut(), src.first()) {
+                            let r = &self.reach[*s];
+                            if !(r[1][0] <= j && j <= r[1][1] && r[2][0] <= k && k <= r[2][1]) {
+                                continue;
+                            }
+                            let (i0, i1) = (r[0][0], r[0][1]);
+                            let first = map.index(i0, j, k);
+                            let src = &bufs[*s][first..=first + (i1 - i0)];
+                            let dst = &mut row[i0..];
+                            if let (Some(slot), Some(here)) = (dst.first_mut(), src.first()) {
                                 for f in 0..NF {
                                     slot[f] += here[f][0];
                                 }
                             }
                             for ((slot, here), before) in
-                                row.iter_mut().skip(1).zip(src.iter().skip(1)).zip(src)
+                                dst.iter_mut().skip(1).zip(src.iter().skip(1)).zip(src)
                             {
                                 for f in 0..NF {
                                     slot[f] += here[f][0];
@@ -290,26 +396,37 @@ impl SlabPartition {
                                     slot[f] += before[f][1];
                                 }
                             }
-                        }
-                        continue;
-                    }
-                    for (i, slot) in row.iter_mut().enumerate() {
-                        let a = [i, j, k][axis];
-                        for (s, map) in &holders[a] {
-                            let at = map.index(i, j, k);
-                            let here = &bufs[*s][at];
-                            for f in 0..NF {
-                                slot[f] += here[f][0];
-                            }
-                            // (along a slab axis x, the record before may lie in
-                            // another slab only)
-                            if i > 0 && (axis != 0 || i > self.layers(*s).0) {
-                                let before = &bufs[*s][at - 1];
+                            // the neighbour part of the box's last record
+                            if let (Some(slot), Some(before)) =
+                                (dst.get_mut(i1 - i0 + 1), src.last())
+                            {
                                 for f in 0..NF {
                                     slot[f] += before[f][1];
                                 }
                             }
                         }
+                    } else {
+                        for (i, slot) in row.iter_mut().enumerate() {
+                            for (s, map) in &holders[i] {
+                                if inside(*s, i, j, k) {
+                                    let here = &bufs[*s][map.index(i, j, k)];
+                                    for f in 0..NF {
+                                        slot[f] += here[f][0];
+                                    }
+                                }
+                                // (along a slab axis x, the record before may lie in
+                                // another slab only)
+                                if i > 0 && inside(*s, i - 1, j, k) {
+                                    let before = &bufs[*s][map.index(i - 1, j, k)];
+                                    for f in 0..NF {
+                                        slot[f] += before[f][1];
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    for (o, r) in row_out.iter_mut().zip(&row) {
+                        *o = store(r);
                     }
                 }
             });
@@ -367,31 +484,45 @@ mod tests {
 
     #[test]
     fn pair_records_merge_to_the_serial_sums_on_every_slab_axis() {
-        for cells in [[5, 6, 11], [20, 3, 2], [17, 1, 1]] {
+        // points all over the grid, and in a part of it (slab buffers smaller than the grid)
+        for (cells, spread) in [
+            ([5, 6, 11], 1.0),
+            ([20, 3, 2], 1.0),
+            ([17, 1, 1], 1.0),
+            ([9, 10, 13], 0.4),
+            ([23, 7, 3], 0.3),
+        ] {
             let g = Grid::new([0.0; 3], [1.0; 3], cells).unwrap();
             let lat = Lattice::new(&g);
             let xs: Vec<Vec3> = (0..700)
                 .map(|p| {
                     let t = p as f64 * 0.618_033_988_7;
                     [t.fract(), (t * 1.7).fract(), (t * 2.3).fract()]
+                        .map(|c| 0.35 + spread * (c - 0.35))
                 })
                 .collect();
             let mut part = SlabPartition::with_halo(&lat, 0);
             part.bin(&lat, &xs);
             let mut bufs = Vec::new();
             let mut out = vec![[0.0; 2]; lat.num_vertices()];
-            part.deposit_pairs::<2, _>(&mut bufs, &mut out, |p, map, buf| {
-                let (c, t) = crate::shape_functions::linear_frame(&lat, xs[p]).unwrap();
-                let rows = crate::shape_functions::linear_rows(&lat, t);
-                let base = map.index(c[0], c[1], c[2]);
-                for r in 0..4 {
-                    let rec = &mut buf[base + (r & 1) * map.stride[1] + (r >> 1) * map.stride[2]];
-                    for a in 0..2 {
-                        rec[0][a] += rows.w[r][a];
-                        rec[1][a] += p as f64 * rows.g[r][0][a];
+            part.deposit_pairs::<2, _, _, _>(
+                &mut bufs,
+                &mut out,
+                |p, map, buf| {
+                    let (c, t) = crate::shape_functions::linear_frame(&lat, xs[p]).unwrap();
+                    let rows = crate::shape_functions::linear_rows(&lat, t);
+                    let base = map.index(c[0], c[1], c[2]);
+                    for r in 0..4 {
+                        let rec =
+                            &mut buf[base + (r & 1) * map.stride[1] + (r >> 1) * map.stride[2]];
+                        for a in 0..2 {
+                            rec[0][a] += rows.w[r][a];
+                            rec[1][a] += p as f64 * rows.g[r][0][a];
+                        }
                     }
-                }
-            });
+                },
+                |r| *r,
+            );
             let mut serial = vec![[0.0; 2]; lat.num_vertices()];
             for (p, x) in xs.iter().enumerate() {
                 crate::shape_functions::for_each_linear(&lat, *x, |v, w, gr| {

@@ -185,7 +185,6 @@ pub struct SolidBody<M: StressUpdate> {
     force_pressure: Vec<f64>,
     point_cell: Vec<Option<usize>>,
     field_buffers: Vec<Vec<PairRecord<8>>>,
-    field_out: Vec<[f64; 8]>,
     stiffness_mass: f64,
     steps: usize,
 }
@@ -553,7 +552,6 @@ impl<M: StressUpdate> SolidBody<M> {
             force_pressure: Vec::new(),
             point_cell: Vec::new(),
             field_buffers: Vec::new(),
-            field_out: Vec::new(),
             stiffness_mass: 0.0,
             steps: 0,
         })
@@ -862,10 +860,9 @@ impl<M: StressUpdate> SolidBody<M> {
     fn deposit_linear(&mut self, with_force: bool, pressure: Option<&[f64]>) {
         let lat = self.lat;
         let pts = &self.points;
-        self.field_out.resize(self.field.len(), [0.0; 8]);
         self.partition.deposit_pairs(
             &mut self.field_buffers,
-            &mut self.field_out,
+            &mut self.field.sums,
             #[inline(always)]
             |p, map, buf| {
                 let Some((c, t)) = linear_frame(&lat, pts.position[p]) else {
@@ -909,20 +906,14 @@ impl<M: StressUpdate> SolidBody<M> {
                     }
                 }
             },
+            |f| VertexSums {
+                mass: f[0],
+                nearest_mass: 0.0,
+                volume: f[1],
+                momentum: [f[2], f[3], f[4]],
+                internal_force: [f[5], f[6], f[7]],
+            },
         );
-        self.field
-            .sums
-            .par_iter_mut()
-            .zip(self.field_out.par_iter())
-            .for_each(|(s, f)| {
-                *s = VertexSums {
-                    mass: f[0],
-                    nearest_mass: 0.0,
-                    volume: f[1],
-                    momentum: [f[2], f[3], f[4]],
-                    internal_force: [f[5], f[6], f[7]],
-                };
-            });
     }
 
     fn deposit_force(&mut self, pressure: Option<&[f64]>) {
