@@ -70,7 +70,7 @@ mod tests {
                         &l,
                         &mut ss,
                         &mut hs,
-                        &mut fs,
+                        Some(&mut fs),
                         &mut vs,
                         &mut es,
                     )
