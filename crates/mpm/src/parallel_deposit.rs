@@ -316,17 +316,21 @@ impl SlabPartition {
     /// merge forms each vertex's sum as, for each holding slab in increasing order, its own
     /// part of its record plus the neighbour part of the record of the vertex before it
     /// along x (a fixed order whatever the thread count; the records outside a slab's box,
-    /// all zero, are skipped), and writes `store(vertex sums)` into `out` (overwritten).
-    pub fn deposit_pairs<const NF: usize, O, K, S>(
+    /// all zero, are skipped), and calls `store(vertex sums, &mut out[v], &mut also[v])` for
+    /// every vertex `v` (the outputs are overwritten; `also`, one per vertex as `out`, is a
+    /// second output formed from the same sums: `()`s if unused).
+    pub fn deposit_pairs<const NF: usize, O, P, K, S>(
         &self,
         buffers: &mut Vec<Vec<PairRecord<NF>>>,
         out: &mut [O],
+        also: &mut [P],
         kernel: K,
         store: S,
     ) where
         O: Send,
+        P: Send,
         K: Fn(usize, &VertexMap, &mut [PairRecord<NF>]) + Sync,
-        S: Fn(&[f64; NF]) -> O + Sync,
+        S: Fn(&[f64; NF], &mut O, &mut P) + Sync,
     {
         buffers.resize_with(self.n_slabs, Vec::new);
         buffers.par_iter_mut().enumerate().for_each(|(s, buf)| {
@@ -362,8 +366,9 @@ impl SlabPartition {
                 && k <= r[2][1]
         };
         out.par_chunks_mut(plane)
+            .zip(also.par_chunks_mut(plane))
             .enumerate()
-            .for_each(|(k, plane_out)| {
+            .for_each(|(k, (plane_out, plane_also))| {
                 let mut row = vec![[0.0; NF]; nv[0]];
                 for (j, row_out) in plane_out.chunks_mut(nv[0]).enumerate() {
                     row.fill([0.0; NF]);
@@ -425,8 +430,9 @@ impl SlabPartition {
                             }
                         }
                     }
-                    for (o, r) in row_out.iter_mut().zip(&row) {
-                        *o = store(r);
+                    let row_also = &mut plane_also[j * nv[0]..(j + 1) * nv[0]];
+                    for ((o, a), r) in row_out.iter_mut().zip(row_also).zip(&row) {
+                        store(r, o, a);
                     }
                 }
             });
@@ -505,9 +511,11 @@ mod tests {
             part.bin(&lat, &xs);
             let mut bufs = Vec::new();
             let mut out = vec![[0.0; 2]; lat.num_vertices()];
-            part.deposit_pairs::<2, _, _, _>(
+            let mut unused = vec![(); out.len()];
+            part.deposit_pairs::<2, _, _, _, _>(
                 &mut bufs,
                 &mut out,
+                &mut unused,
                 |p, map, buf| {
                     let (c, t) = crate::shape_functions::linear_frame(&lat, xs[p]).unwrap();
                     let rows = crate::shape_functions::linear_rows(&lat, t);
@@ -521,7 +529,7 @@ mod tests {
                         }
                     }
                 },
-                |r| *r,
+                |r, o, _| *o = *r,
             );
             let mut serial = vec![[0.0; 2]; lat.num_vertices()];
             for (p, x) in xs.iter().enumerate() {

@@ -307,6 +307,33 @@ fn velocity_gradient_at(
     l
 }
 
+/// `sum m` in four interleaved partial sums (a fixed order: the same for any thread count),
+/// for the small-mass threshold: four independent additions per step instead of one chain.
+fn summed_mass(mass: &[f64]) -> f64 {
+    let (quads, rest) = mass.as_chunks::<4>();
+    let mut acc = [0.0; 4];
+    for q in quads {
+        for l in 0..4 {
+            acc[l] += q[l];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest.iter().sum::<f64>()
+}
+
+/// The vertex velocity `momentum / mass` (zero without mass).
+#[inline(always)]
+fn vertex_velocity(s: &VertexSums) -> Vec3 {
+    if s.mass > 0.0 {
+        [
+            s.momentum[0] / s.mass,
+            s.momentum[1] / s.mass,
+            s.momentum[2] / s.mass,
+        ]
+    } else {
+        [0.0; 3]
+    }
+}
+
 /// Why a point kernel stopped.
 #[derive(Debug, Clone, PartialEq)]
 enum PointFault {
@@ -677,7 +704,12 @@ impl<M: StressUpdate> SolidBody<M> {
             self.deposit(with_force, pressure);
         }
         self.force_pressure = shifted;
-        self.set_velocity_from_momentum();
+        if self.linear_pairs() {
+            // (the merge of the S1 deposit has set the velocity)
+            self.constraints.apply_velocity(&mut self.field.velocity);
+        } else {
+            self.set_velocity_from_momentum();
+        }
         Ok(())
     }
 
@@ -790,9 +822,15 @@ impl<M: StressUpdate> SolidBody<M> {
         self.point_cell = cell_of;
     }
 
+    /// Whether the deposit takes the S1 path of [`Self::deposit_linear`].
+    fn linear_pairs(&self) -> bool {
+        self.settings.shape == ShapeFunction::Linear
+            && self.settings.mass_rule != VertexMassRule::NearestVertex
+    }
+
     fn deposit(&mut self, with_force: bool, pressure: Option<&[f64]>) {
         let nearest = self.settings.mass_rule == VertexMassRule::NearestVertex;
-        if self.settings.shape == ShapeFunction::Linear && !nearest {
+        if self.linear_pairs() {
             self.deposit_linear(with_force, pressure);
             return;
         }
@@ -871,6 +909,7 @@ impl<M: StressUpdate> SolidBody<M> {
         self.partition.deposit_pairs(
             &mut self.field_buffers,
             &mut self.field.sums,
+            &mut self.field.velocity,
             #[inline(always)]
             |p, map, buf| {
                 let Some((c, t)) = linear_frame(&lat, pts.position[p]) else {
@@ -914,12 +953,16 @@ impl<M: StressUpdate> SolidBody<M> {
                     }
                 }
             },
-            |f| VertexSums {
-                mass: f[0],
-                nearest_mass: 0.0,
-                volume: f[1],
-                momentum: [f[2], f[3], f[4]],
-                internal_force: [f[5], f[6], f[7]],
+            // the sums, and the velocity `momentum / mass` (as set_velocity_from_momentum)
+            |f, s, v| {
+                *s = VertexSums {
+                    mass: f[0],
+                    nearest_mass: 0.0,
+                    volume: f[1],
+                    momentum: [f[2], f[3], f[4]],
+                    internal_force: [f[5], f[6], f[7]],
+                };
+                *v = vertex_velocity(s);
             },
         );
     }
@@ -957,17 +1000,7 @@ impl<M: StressUpdate> SolidBody<M> {
         f.velocity
             .par_iter_mut()
             .zip(f.sums.par_iter())
-            .for_each(|(v, s)| {
-                *v = if s.mass > 0.0 {
-                    [
-                        s.momentum[0] / s.mass,
-                        s.momentum[1] / s.mass,
-                        s.momentum[2] / s.mass,
-                    ]
-                } else {
-                    [0.0; 3]
-                };
-            });
+            .for_each(|(v, s)| *v = vertex_velocity(s));
         self.constraints.apply_velocity(&mut f.velocity);
     }
 
@@ -1095,7 +1128,7 @@ impl<M: StressUpdate> SolidBody<M> {
         let shape = self.shape();
         let gmap = VertexMap::global(&lat);
         let n = self.points.len().max(1) as f64;
-        let min_mass = self.settings.small_mass_fraction * self.points.total_mass() / n;
+        let min_mass = self.settings.small_mass_fraction * summed_mass(&self.points.mass) / n;
         let field = &self.field;
         // what a point reads at a vertex: the end-of-step velocity, its change over the step,
         // and the velocity that enters the velocity gradient (the start-of-step one at
@@ -1372,7 +1405,7 @@ impl<M: StressUpdate> SolidBody<M> {
         });
         let np = self.points.len();
         let min_mass =
-            self.settings.small_mass_fraction * self.points.total_mass() / np.max(1) as f64;
+            self.settings.small_mass_fraction * summed_mass(&self.points.mass) / np.max(1) as f64;
         let small_mass = (use_new && self.settings.order == UpdateOrder::Usl).then_some((
             &self.field.sums[..],
             min_mass,
