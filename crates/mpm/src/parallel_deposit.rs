@@ -6,7 +6,10 @@
 //! order, into a private buffer holding its vertex layers plus a halo on each side (none
 //! for S1, one layer for GIMP's 3-vertex support); the buffers are then merged per vertex in
 //! increasing slab order. Every sum is therefore formed in the same order whatever the
-//! number of threads, and results are identical bit for bit with 1 or N threads.
+//! number of threads, and results are identical bit for bit with 1 or N threads. The S1
+//! transfer into vertex-pair records ([`SlabPartition::deposit_pairs`]) narrows each slab's
+//! buffer to the box of vertices its points reach (found while binning), so that clearing
+//! and merging cost in proportion to the occupied part of the grid, not to all of it.
 
 use rayon::prelude::*;
 
