@@ -24,7 +24,7 @@ use crate::shape_functions::{
     reflect,
 };
 use crate::solid_points::SolidPoints;
-use crate::tensor3::{IDENTITY, Mat3, Sym3, Vec3, add_scaled, det, dot, mul, sym_mul_vec};
+use crate::tensor3::{Mat3, Sym3, Vec3, dot, sym_mul_vec};
 use crate::vertex_boundary::VertexConstraints;
 use crate::vertex_fields::{VertexField, VertexSums};
 
@@ -356,30 +356,27 @@ fn fault_error(points: &SolidPoints, p: usize, fault: PointFault) -> MpmError {
     }
 }
 
-/// `(I - dt W/2)^-1 (I + dt W/2)` for the spin `W = skew(L)`.
+/// `(I - dt W/2)^-1 (I + dt W/2)` for the spin `W = skew(L)`: the Cayley transform of the
+/// skew `A = dt W / 2` with axial vector `w`, in closed form
+/// `I + 2 (A + A^2) / (1 + w.w)` with `A^2 = w w^T - (w.w) I` (one division, no inverse).
+#[inline(always)]
 pub(crate) fn hughes_winget(l: &Mat3, dt: f64) -> Mat3 {
-    let w = crate::tensor3::skew(l);
-    let a = add_scaled(&IDENTITY, -0.5 * dt, &w);
-    let b = add_scaled(&IDENTITY, 0.5 * dt, &w);
-    let da = det(&a);
-    let inv = [
-        [
-            (a[1][1] * a[2][2] - a[1][2] * a[2][1]) / da,
-            (a[0][2] * a[2][1] - a[0][1] * a[2][2]) / da,
-            (a[0][1] * a[1][2] - a[0][2] * a[1][1]) / da,
-        ],
-        [
-            (a[1][2] * a[2][0] - a[1][0] * a[2][2]) / da,
-            (a[0][0] * a[2][2] - a[0][2] * a[2][0]) / da,
-            (a[0][2] * a[1][0] - a[0][0] * a[1][2]) / da,
-        ],
-        [
-            (a[1][0] * a[2][1] - a[1][1] * a[2][0]) / da,
-            (a[0][1] * a[2][0] - a[0][0] * a[2][1]) / da,
-            (a[0][0] * a[1][1] - a[0][1] * a[1][0]) / da,
-        ],
+    let h = 0.25 * dt;
+    // A = dt/2 (L - L^T)/2: A[2][1] = w0, A[0][2] = w1, A[1][0] = w2
+    let w = [
+        h * (l[2][1] - l[1][2]),
+        h * (l[0][2] - l[2][0]),
+        h * (l[1][0] - l[0][1]),
     ];
-    mul(&inv, &b)
+    let ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    let c = 2.0 / (1.0 + ww);
+    let a = [[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]];
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let e = if i == j { 1.0 } else { 0.0 };
+            e + c * (a[i][j] + (w[i] * w[j] - e * ww))
+        })
+    })
 }
 
 /// What the vertex-to-point stencil gives for a batch of [`BATCH`] points, component by
@@ -1482,5 +1479,31 @@ impl<M: StressUpdate> SolidBody<M> {
     /// body continues with the same point order as the uninterrupted run).
     pub fn set_steps_taken(&mut self, steps: usize) {
         self.steps = steps;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tensor3::{IDENTITY, add_scaled, det, mul, transpose};
+
+    #[test]
+    fn hughes_winget_is_the_cayley_transform_of_the_half_step_spin() {
+        let l = [[0.3, -2.0, 0.7], [1.7, -0.2, 0.05], [-0.4, 0.9, 0.6]];
+        let dt = 0.37;
+        let r = hughes_winget(&l, dt);
+        // (I - A) R = I + A for A = dt skew(L) / 2
+        let w = crate::tensor3::skew(&l);
+        let minus = add_scaled(&IDENTITY, -0.5 * dt, &w);
+        let plus = add_scaled(&IDENTITY, 0.5 * dt, &w);
+        let lhs = mul(&minus, &r);
+        let rrt = mul(&r, &transpose(&r));
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((lhs[i][j] - plus[i][j]).abs() < 1e-15, "{lhs:?}");
+                assert!((rrt[i][j] - IDENTITY[i][j]).abs() < 1e-15, "{rrt:?}");
+            }
+        }
+        assert!((det(&r) - 1.0).abs() < 1e-15);
     }
 }
