@@ -67,16 +67,10 @@ pub(crate) fn update_batch_stress<M: StressUpdate>(
             })
         })
     };
-    if let Some(fs) = fs {
-        for q in 0..BATCH {
-            let f = fs[q];
-            fs[q] = crate::tensor3::mul(&increment(q), &f);
-        }
-    }
-    for q in 0..BATCH {
-        let inc = increment(q);
+    // volume and stress power of point `q` from its increment
+    let mut finish = |q: usize, inc: &Mat3| {
         let v_old = vs[q];
-        let v_new = v_old * crate::tensor3::det(&inc);
+        let v_new = v_old * crate::tensor3::det(inc);
         // stress power `0.5 (V_old + V_new) sigma_mid : d dt`
         let m = |c: usize| 0.5 * (ss[q][c] + s[c][q]);
         let power = m(0) * d[0][q]
@@ -87,6 +81,21 @@ pub(crate) fn update_batch_stress<M: StressUpdate>(
         vs[q] = v_new;
         for c in 0..6 {
             ss[q][c] = s[c][q];
+        }
+    };
+    match fs {
+        Some(fs) => {
+            for q in 0..BATCH {
+                let inc = increment(q);
+                let f = fs[q];
+                fs[q] = crate::tensor3::mul(&inc, &f);
+                finish(q, &inc);
+            }
+        }
+        None => {
+            for q in 0..BATCH {
+                finish(q, &increment(q));
+            }
         }
     }
     Ok(())

@@ -136,38 +136,40 @@ impl SlabPartition {
             .zip(positions.par_chunks(BIN_BLOCK))
             .map(|(ss, xs)| {
                 let mut reach = vec![[[u32::MAX, 0]; 3]; self.n_slabs];
-                // the range of the current run of points of one slab, in registers
+                // the range of the reduced coordinates of the current run of points of one
+                // slab, in registers (the cell, floor clamped to the grid, is monotone in
+                // it: the cell range is that of the coordinate range)
+                let cell = |d: usize, r: f64| {
+                    if r > 0.0 {
+                        (r as u32).min(cells[d] - 1)
+                    } else {
+                        0
+                    }
+                };
                 let mut run = usize::MAX;
-                let mut lo = [u32::MAX; 3];
-                let mut hi = [0u32; 3];
-                let mut close = |run: usize, lo: &[u32; 3], hi: &[u32; 3]| {
+                let mut lo = [f64::INFINITY; 3];
+                let mut hi = [f64::NEG_INFINITY; 3];
+                let mut close = |run: usize, lo: &[f64; 3], hi: &[f64; 3]| {
                     if let Some(b) = reach.get_mut(run) {
                         for d in 0..3 {
-                            b[d][0] = b[d][0].min(lo[d]);
-                            b[d][1] = b[d][1].max(hi[d]);
+                            b[d][0] = b[d][0].min(cell(d, lo[d]));
+                            b[d][1] = b[d][1].max(cell(d, hi[d]));
                         }
                     }
                 };
                 for (s, x) in ss.iter_mut().zip(xs) {
-                    let c: [u32; 3] = std::array::from_fn(|d| {
-                        let r = (x[d] - lat.lower[d]) * lat.inv_h[d];
-                        if r > 0.0 {
-                            (r as u32).min(cells[d] - 1)
-                        } else {
-                            0
-                        }
-                    });
-                    let slab = (c[a] as usize / SLAB_WIDTH).min(last);
+                    let r: [f64; 3] = std::array::from_fn(|d| (x[d] - lat.lower[d]) * lat.inv_h[d]);
+                    let slab = (cell(a, r[a]) as usize / SLAB_WIDTH).min(last);
                     *s = slab as u32;
                     if slab != run {
                         close(run, &lo, &hi);
                         run = slab;
-                        lo = [u32::MAX; 3];
-                        hi = [0; 3];
+                        lo = [f64::INFINITY; 3];
+                        hi = [f64::NEG_INFINITY; 3];
                     }
                     for d in 0..3 {
-                        lo[d] = lo[d].min(c[d]);
-                        hi[d] = hi[d].max(c[d]);
+                        lo[d] = lo[d].min(r[d]);
+                        hi[d] = hi[d].max(r[d]);
                     }
                 }
                 close(run, &lo, &hi);
