@@ -31,8 +31,7 @@ pub(crate) fn sym_batch(l: &BatchMat) -> BatchSym {
 }
 
 /// The stress update of a full batch of points from their velocity gradients `l`:
-/// stresses `ss`, histories `hs`, deformation gradients `fs` (`None`: not tracked, see
-/// [`crate::SolidSettings::track_deformation_gradient`]), volumes `vs` and internal
+/// stresses `ss`, histories `hs`, deformation gradients `fs`, volumes `vs` and internal
 /// energies `es`. On a constitutive error, the index in the batch and the error (the step
 /// has then failed).
 #[inline(always)]
@@ -44,7 +43,7 @@ pub(crate) fn update_batch_stress<M: StressUpdate>(
     l: &BatchMat,
     ss: &mut [Sym3; BATCH],
     hs: &mut [PointHistory; BATCH],
-    fs: Option<&mut [Mat3; BATCH]>,
+    fs: &mut [Mat3; BATCH],
     vs: &mut [f64; BATCH],
     es: &mut [f64; BATCH],
 ) -> Result<(), (usize, constitutive::SolidError)> {
@@ -57,20 +56,19 @@ pub(crate) fn update_batch_stress<M: StressUpdate>(
     let d = sym_batch(l);
     model.update_batch(&mut s, hs, &d, dt)?;
     rotate_stress_batch(rotation, dt, l, &mut s);
-    // I + dt L
-    let increment = |q: usize| -> Mat3 {
+    for q in 0..BATCH {
         let lq = point_of(l, q);
-        std::array::from_fn(|i| {
+        // I + dt L
+        let inc: Mat3 = std::array::from_fn(|i| {
             std::array::from_fn(|j| {
                 let e = if i == j { 1.0 } else { 0.0 };
                 e + dt * lq[i][j]
             })
-        })
-    };
-    // volume and stress power of point `q` from its increment
-    let mut finish = |q: usize, inc: &Mat3| {
+        });
+        let f = fs[q];
+        fs[q] = crate::tensor3::mul(&inc, &f);
         let v_old = vs[q];
-        let v_new = v_old * crate::tensor3::det(inc);
+        let v_new = v_old * crate::tensor3::det(&inc);
         // stress power `0.5 (V_old + V_new) sigma_mid : d dt`
         let m = |c: usize| 0.5 * (ss[q][c] + s[c][q]);
         let power = m(0) * d[0][q]
@@ -81,21 +79,6 @@ pub(crate) fn update_batch_stress<M: StressUpdate>(
         vs[q] = v_new;
         for c in 0..6 {
             ss[q][c] = s[c][q];
-        }
-    };
-    match fs {
-        Some(fs) => {
-            for q in 0..BATCH {
-                let inc = increment(q);
-                let f = fs[q];
-                fs[q] = crate::tensor3::mul(&inc, &f);
-                finish(q, &inc);
-            }
-        }
-        None => {
-            for q in 0..BATCH {
-                finish(q, &increment(q));
-            }
         }
     }
     Ok(())
@@ -113,7 +96,7 @@ pub(crate) fn update_partial_batch_stress<M: StressUpdate>(
     l: &BatchMat,
     ss: &mut [Sym3],
     hs: &mut [PointHistory],
-    fs: Option<&mut [Mat3]>,
+    fs: &mut [Mat3],
     vs: &mut [f64],
     es: &mut [f64],
 ) -> Result<(), (usize, constitutive::SolidError)> {
@@ -132,26 +115,16 @@ pub(crate) fn update_partial_batch_stress<M: StressUpdate>(
     }
     let mut sb: [Sym3; BATCH] = std::array::from_fn(|q| ss[at(q)]);
     let mut hb: [PointHistory; BATCH] = std::array::from_fn(|q| hs[at(q)]);
-    let mut fb: Option<[Mat3; BATCH]> = fs.as_ref().map(|fs| std::array::from_fn(|q| fs[at(q)]));
+    let mut fb: [Mat3; BATCH] = std::array::from_fn(|q| fs[at(q)]);
     let mut vb: [f64; BATCH] = std::array::from_fn(|q| vs[at(q)]);
     let mut eb: [f64; BATCH] = std::array::from_fn(|q| es[at(q)]);
     update_batch_stress(
-        model,
-        rotation,
-        dt,
-        &lb,
-        &mut sb,
-        &mut hb,
-        fb.as_mut(),
-        &mut vb,
-        &mut eb,
+        model, rotation, dt, &lb, &mut sb, &mut hb, &mut fb, &mut vb, &mut eb,
     )
     .map_err(|(q, e)| (q.min(n - 1), e))?;
     ss.copy_from_slice(&sb[..n]);
     hs.copy_from_slice(&hb[..n]);
-    if let (Some(fs), Some(fb)) = (fs, fb) {
-        fs.copy_from_slice(&fb[..n]);
-    }
+    fs.copy_from_slice(&fb[..n]);
     vs.copy_from_slice(&vb[..n]);
     es.copy_from_slice(&eb[..n]);
     Ok(())
@@ -167,7 +140,7 @@ pub(crate) fn update_chunk_stress<M: StressUpdate>(
     ls: &[Mat3],
     ss: &mut [Sym3],
     hs: &mut [PointHistory],
-    mut fs: Option<&mut [Mat3]>,
+    fs: &mut [Mat3],
     vs: &mut [f64],
     es: &mut [f64],
 ) -> Result<(), (usize, constitutive::SolidError)> {
@@ -189,7 +162,7 @@ pub(crate) fn update_chunk_stress<M: StressUpdate>(
             &l,
             &mut ss[b0..b1],
             &mut hs[b0..b1],
-            fs.as_deref_mut().map(|fs| &mut fs[b0..b1]),
+            &mut fs[b0..b1],
             &mut vs[b0..b1],
             &mut es[b0..b1],
         )
@@ -209,22 +182,18 @@ pub(crate) fn update_slices_stress<M: StressUpdate>(
     l: &BatchMat,
     ss: &mut [Sym3],
     hs: &mut [PointHistory],
-    mut fs: Option<&mut [Mat3]>,
+    fs: &mut [Mat3],
     vs: &mut [f64],
     es: &mut [f64],
 ) -> Result<(), (usize, constitutive::SolidError)> {
-    let full = [ss.len(), hs.len(), vs.len(), es.len()] == [BATCH; 4]
-        && fs.as_ref().is_none_or(|f| f.len() == BATCH);
-    if full
-        && let (Some(s), Some(h), Some(v), Some(e)) = (
-            ss.first_chunk_mut::<BATCH>(),
-            hs.first_chunk_mut::<BATCH>(),
-            vs.first_chunk_mut::<BATCH>(),
-            es.first_chunk_mut::<BATCH>(),
-        )
-    {
-        let f = fs.as_deref_mut().and_then(|f| f.first_chunk_mut::<BATCH>());
-        return update_batch_stress(model, rotation, dt, l, s, h, f, v, e);
+    if let (Ok(ss), Ok(hs), Ok(fs), Ok(vs), Ok(es)) = (
+        <&mut [Sym3; BATCH]>::try_from(&mut *ss),
+        <&mut [PointHistory; BATCH]>::try_from(&mut *hs),
+        <&mut [Mat3; BATCH]>::try_from(&mut *fs),
+        <&mut [f64; BATCH]>::try_from(&mut *vs),
+        <&mut [f64; BATCH]>::try_from(&mut *es),
+    ) {
+        return update_batch_stress(model, rotation, dt, l, ss, hs, fs, vs, es);
     }
     update_partial_batch_stress(model, rotation, dt, l, ss, hs, fs, vs, es)
 }
@@ -270,15 +239,7 @@ mod tests {
                 );
             for _ in 0..10 {
                 update_chunk_stress(
-                    &model,
-                    rotation,
-                    1e-6,
-                    &ls,
-                    &mut ss,
-                    &mut hs,
-                    Some(&mut fs),
-                    &mut vs,
-                    &mut es,
+                    &model, rotation, 1e-6, &ls, &mut ss, &mut hs, &mut fs, &mut vs, &mut es,
                 )
                 .unwrap();
             }
@@ -292,7 +253,7 @@ mod tests {
                         &ls[p..=p],
                         std::slice::from_mut(&mut s),
                         std::slice::from_mut(&mut h),
-                        Some(std::slice::from_mut(&mut f)),
+                        std::slice::from_mut(&mut f),
                         std::slice::from_mut(&mut v),
                         std::slice::from_mut(&mut e),
                     )

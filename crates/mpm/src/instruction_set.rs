@@ -70,7 +70,7 @@ mod tests {
                         &l,
                         &mut ss,
                         &mut hs,
-                        Some(&mut fs),
+                        &mut fs,
                         &mut vs,
                         &mut es,
                     )

@@ -103,12 +103,6 @@ pub struct SolidSettings {
     /// inconsistent value at a vertex that holds real mass; with the threshold above the
     /// block stays at round-off up to CFL 0.7.
     pub small_mass_fraction: f64,
-    /// Accumulate each point's deformation gradient `F <- (I + dt L) F` in
-    /// [`SolidPoints::deformation_gradient`]. No stress update here reads it (the models are
-    /// in rate form and the volume carries `J`): it is kept for the output (and restart) of
-    /// `F`. Off, `F` stays as it is (the identity of a new point) and the stress update saves
-    /// its matrix product and the memory traffic of `F` (a few per cent of a step).
-    pub track_deformation_gradient: bool,
 }
 
 /// How the volumetric part of the velocity gradient is taken at a point.
@@ -146,7 +140,6 @@ impl Default for SolidSettings {
             rotation: FrameRotation::Dienes,
             dilatation: Dilatation::PerPoint,
             small_mass_fraction: 5e-2,
-            track_deformation_gradient: true,
         }
     }
 }
@@ -433,7 +426,6 @@ where
 {
     let alpha = settings.flip_fraction;
     let rotation = settings.rotation;
-    let track_f = settings.track_deformation_gradient;
     (
         pts.position.par_chunks_mut(CHUNK),
         pts.velocity.par_chunks_mut(CHUNK),
@@ -486,7 +478,7 @@ where
                                 &out.gradient,
                                 &mut ss[g0..g1],
                                 &mut hs[g0..g1],
-                                track_f.then_some(&mut fs[g0..g1]),
+                                &mut fs[g0..g1],
                                 &mut vs[g0..g1],
                                 &mut es[g0..g1],
                             )
@@ -1341,7 +1333,6 @@ impl<M: StressUpdate> SolidBody<M> {
         let shape = self.shape();
         let gmap = VertexMap::global(&lat);
         let rotation = self.settings.rotation;
-        let track_f = self.settings.track_deformation_gradient;
         let vel = given.unwrap_or(if use_new {
             &self.field.velocity_new
         } else {
@@ -1370,7 +1361,6 @@ impl<M: StressUpdate> SolidBody<M> {
                     .iter()
                     .map(|x| velocity_gradient_at(&lat, &gmap, shape, vel, None, *x))
                     .collect();
-                let fs = track_f.then_some(fs);
                 update_chunk_stress(model, rotation, dt, &ls, ss, hs, fs, vs, es)
                     .err()
                     .map(|(q, e)| (c * CHUNK + q, PointFault::Model(e)))
@@ -1394,7 +1384,6 @@ impl<M: StressUpdate> SolidBody<M> {
         let shape = self.shape();
         let gmap = VertexMap::global(&lat);
         let rotation = self.settings.rotation;
-        let track_f = self.settings.track_deformation_gradient;
         let vel = given.unwrap_or(if use_new {
             &self.field.velocity_new
         } else {
@@ -1458,7 +1447,6 @@ impl<M: StressUpdate> SolidBody<M> {
             .into_par_iter()
             .enumerate()
             .filter_map(|(c, (ls, ss, hs, fs, vs, es))| {
-                let fs = track_f.then_some(fs);
                 update_chunk_stress(model, rotation, dt, ls, ss, hs, fs, vs, es)
                     .err()
                     .map(|(q, e)| (c * CHUNK + q, PointFault::Model(e)))

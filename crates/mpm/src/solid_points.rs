@@ -19,9 +19,7 @@ pub struct SolidPoints {
     pub velocity: Vec<Vec3>,
     /// Cauchy stress (Voigt `[xx, yy, zz, yz, xz, xy]`).
     pub stress: Vec<Sym3>,
-    /// Deformation gradient `F`: the product of the step increments `I + dt L` while
-    /// [`crate::SolidSettings::track_deformation_gradient`] is on (the default); left as it
-    /// is otherwise.
+    /// Deformation gradient `F` (product of the step increments `I + dt L`).
     pub deformation_gradient: Vec<Mat3>,
     /// Plastic strain and failure state.
     pub history: Vec<PointHistory>,
