@@ -24,7 +24,7 @@ use crate::shape_functions::{
     reflect,
 };
 use crate::solid_points::SolidPoints;
-use crate::tensor3::{IDENTITY, Mat3, Sym3, Vec3, add_scaled, det, dot, mul, sym_mul_vec};
+use crate::tensor3::{Mat3, Sym3, Vec3, dot, sym_mul_vec};
 use crate::vertex_boundary::VertexConstraints;
 use crate::vertex_fields::{VertexField, VertexSums};
 
@@ -185,7 +185,6 @@ pub struct SolidBody<M: StressUpdate> {
     force_pressure: Vec<f64>,
     point_cell: Vec<Option<usize>>,
     field_buffers: Vec<Vec<PairRecord<8>>>,
-    field_out: Vec<[f64; 8]>,
     stiffness_mass: f64,
     steps: usize,
 }
@@ -301,6 +300,33 @@ fn velocity_gradient_at(
     l
 }
 
+/// `sum m` in four interleaved partial sums (a fixed order: the same for any thread count),
+/// for the small-mass threshold: four independent additions per step instead of one chain.
+fn summed_mass(mass: &[f64]) -> f64 {
+    let (quads, rest) = mass.as_chunks::<4>();
+    let mut acc = [0.0; 4];
+    for q in quads {
+        for l in 0..4 {
+            acc[l] += q[l];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest.iter().sum::<f64>()
+}
+
+/// The vertex velocity `momentum / mass` (zero without mass).
+#[inline(always)]
+fn vertex_velocity(s: &VertexSums) -> Vec3 {
+    if s.mass > 0.0 {
+        [
+            s.momentum[0] / s.mass,
+            s.momentum[1] / s.mass,
+            s.momentum[2] / s.mass,
+        ]
+    } else {
+        [0.0; 3]
+    }
+}
+
 /// Why a point kernel stopped.
 #[derive(Debug, Clone, PartialEq)]
 enum PointFault {
@@ -323,30 +349,27 @@ fn fault_error(points: &SolidPoints, p: usize, fault: PointFault) -> MpmError {
     }
 }
 
-/// `(I - dt W/2)^-1 (I + dt W/2)` for the spin `W = skew(L)`.
+/// `(I - dt W/2)^-1 (I + dt W/2)` for the spin `W = skew(L)`: the Cayley transform of the
+/// skew `A = dt W / 2` with axial vector `w`, in closed form
+/// `I + 2 (A + A^2) / (1 + w.w)` with `A^2 = w w^T - (w.w) I` (one division, no inverse).
+#[inline(always)]
 pub(crate) fn hughes_winget(l: &Mat3, dt: f64) -> Mat3 {
-    let w = crate::tensor3::skew(l);
-    let a = add_scaled(&IDENTITY, -0.5 * dt, &w);
-    let b = add_scaled(&IDENTITY, 0.5 * dt, &w);
-    let da = det(&a);
-    let inv = [
-        [
-            (a[1][1] * a[2][2] - a[1][2] * a[2][1]) / da,
-            (a[0][2] * a[2][1] - a[0][1] * a[2][2]) / da,
-            (a[0][1] * a[1][2] - a[0][2] * a[1][1]) / da,
-        ],
-        [
-            (a[1][2] * a[2][0] - a[1][0] * a[2][2]) / da,
-            (a[0][0] * a[2][2] - a[0][2] * a[2][0]) / da,
-            (a[0][2] * a[1][0] - a[0][0] * a[1][2]) / da,
-        ],
-        [
-            (a[1][0] * a[2][1] - a[1][1] * a[2][0]) / da,
-            (a[0][1] * a[2][0] - a[0][0] * a[2][1]) / da,
-            (a[0][0] * a[1][1] - a[0][1] * a[1][0]) / da,
-        ],
+    let h = 0.25 * dt;
+    // A = dt/2 (L - L^T)/2: A[2][1] = w0, A[0][2] = w1, A[1][0] = w2
+    let w = [
+        h * (l[2][1] - l[1][2]),
+        h * (l[0][2] - l[2][0]),
+        h * (l[1][0] - l[0][1]),
     ];
-    mul(&inv, &b)
+    let ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    let c = 2.0 / (1.0 + ww);
+    let a = [[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]];
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let e = if i == j { 1.0 } else { 0.0 };
+            e + c * (a[i][j] + (w[i] * w[j] - e * ww))
+        })
+    })
 }
 
 /// What the vertex-to-point stencil gives for a batch of [`BATCH`] points, component by
@@ -553,7 +576,6 @@ impl<M: StressUpdate> SolidBody<M> {
             force_pressure: Vec::new(),
             point_cell: Vec::new(),
             field_buffers: Vec::new(),
-            field_out: Vec::new(),
             stiffness_mass: 0.0,
             steps: 0,
         })
@@ -671,7 +693,12 @@ impl<M: StressUpdate> SolidBody<M> {
             self.deposit(with_force, pressure);
         }
         self.force_pressure = shifted;
-        self.set_velocity_from_momentum();
+        if self.linear_pairs() {
+            // (the merge of the S1 deposit has set the velocity)
+            self.constraints.apply_velocity(&mut self.field.velocity);
+        } else {
+            self.set_velocity_from_momentum();
+        }
         Ok(())
     }
 
@@ -784,9 +811,15 @@ impl<M: StressUpdate> SolidBody<M> {
         self.point_cell = cell_of;
     }
 
+    /// Whether the deposit takes the S1 path of [`Self::deposit_linear`].
+    fn linear_pairs(&self) -> bool {
+        self.settings.shape == ShapeFunction::Linear
+            && self.settings.mass_rule != VertexMassRule::NearestVertex
+    }
+
     fn deposit(&mut self, with_force: bool, pressure: Option<&[f64]>) {
         let nearest = self.settings.mass_rule == VertexMassRule::NearestVertex;
-        if self.settings.shape == ShapeFunction::Linear && !nearest {
+        if self.linear_pairs() {
             self.deposit_linear(with_force, pressure);
             return;
         }
@@ -862,10 +895,10 @@ impl<M: StressUpdate> SolidBody<M> {
     fn deposit_linear(&mut self, with_force: bool, pressure: Option<&[f64]>) {
         let lat = self.lat;
         let pts = &self.points;
-        self.field_out.resize(self.field.len(), [0.0; 8]);
         self.partition.deposit_pairs(
             &mut self.field_buffers,
-            &mut self.field_out,
+            &mut self.field.sums,
+            &mut self.field.velocity,
             #[inline(always)]
             |p, map, buf| {
                 let Some((c, t)) = linear_frame(&lat, pts.position[p]) else {
@@ -909,12 +942,8 @@ impl<M: StressUpdate> SolidBody<M> {
                     }
                 }
             },
-        );
-        self.field
-            .sums
-            .par_iter_mut()
-            .zip(self.field_out.par_iter())
-            .for_each(|(s, f)| {
+            // the sums, and the velocity `momentum / mass` (as set_velocity_from_momentum)
+            |f, s, v| {
                 *s = VertexSums {
                     mass: f[0],
                     nearest_mass: 0.0,
@@ -922,7 +951,9 @@ impl<M: StressUpdate> SolidBody<M> {
                     momentum: [f[2], f[3], f[4]],
                     internal_force: [f[5], f[6], f[7]],
                 };
-            });
+                *v = vertex_velocity(s);
+            },
+        );
     }
 
     fn deposit_force(&mut self, pressure: Option<&[f64]>) {
@@ -958,17 +989,7 @@ impl<M: StressUpdate> SolidBody<M> {
         f.velocity
             .par_iter_mut()
             .zip(f.sums.par_iter())
-            .for_each(|(v, s)| {
-                *v = if s.mass > 0.0 {
-                    [
-                        s.momentum[0] / s.mass,
-                        s.momentum[1] / s.mass,
-                        s.momentum[2] / s.mass,
-                    ]
-                } else {
-                    [0.0; 3]
-                };
-            });
+            .for_each(|(v, s)| *v = vertex_velocity(s));
         self.constraints.apply_velocity(&mut f.velocity);
     }
 
@@ -1096,7 +1117,7 @@ impl<M: StressUpdate> SolidBody<M> {
         let shape = self.shape();
         let gmap = VertexMap::global(&lat);
         let n = self.points.len().max(1) as f64;
-        let min_mass = self.settings.small_mass_fraction * self.points.total_mass() / n;
+        let min_mass = self.settings.small_mass_fraction * summed_mass(&self.points.mass) / n;
         let field = &self.field;
         // what a point reads at a vertex: the end-of-step velocity, its change over the step,
         // and the velocity that enters the velocity gradient (the start-of-step one at
@@ -1370,7 +1391,7 @@ impl<M: StressUpdate> SolidBody<M> {
         });
         let np = self.points.len();
         let min_mass =
-            self.settings.small_mass_fraction * self.points.total_mass() / np.max(1) as f64;
+            self.settings.small_mass_fraction * summed_mass(&self.points.mass) / np.max(1) as f64;
         let small_mass = (use_new && self.settings.order == UpdateOrder::Usl).then_some((
             &self.field.sums[..],
             min_mass,
@@ -1446,5 +1467,31 @@ impl<M: StressUpdate> SolidBody<M> {
     /// body continues with the same point order as the uninterrupted run).
     pub fn set_steps_taken(&mut self, steps: usize) {
         self.steps = steps;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tensor3::{IDENTITY, add_scaled, det, mul, transpose};
+
+    #[test]
+    fn hughes_winget_is_the_cayley_transform_of_the_half_step_spin() {
+        let l = [[0.3, -2.0, 0.7], [1.7, -0.2, 0.05], [-0.4, 0.9, 0.6]];
+        let dt = 0.37;
+        let r = hughes_winget(&l, dt);
+        // (I - A) R = I + A for A = dt skew(L) / 2
+        let w = crate::tensor3::skew(&l);
+        let minus = add_scaled(&IDENTITY, -0.5 * dt, &w);
+        let plus = add_scaled(&IDENTITY, 0.5 * dt, &w);
+        let lhs = mul(&minus, &r);
+        let rrt = mul(&r, &transpose(&r));
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((lhs[i][j] - plus[i][j]).abs() < 1e-15, "{lhs:?}");
+                assert!((rrt[i][j] - IDENTITY[i][j]).abs() < 1e-15, "{rrt:?}");
+            }
+        }
+        assert!((det(&r) - 1.0).abs() < 1e-15);
     }
 }
