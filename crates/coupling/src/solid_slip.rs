@@ -15,15 +15,18 @@
 //! which is the ghost rule of every boundary kind for scalars). Where the body has no
 //! surface — `|grad theta| dx < 0.05 theta`, the interior of a body — the solid stays
 //! locked to the fluid traces in every component. `ice` applies the normals (its
-//! `momentum_exchange`): a cell shares the normal velocity in full where the solid holds
-//! half its volume or more (the S1 spread puts the sharp surface at one half), in
-//! proportion below; and only liquids slip (fluids of at least 1% of the solid's density):
-//! a gas stays locked, since it carries too little momentum to matter and the near-vacuum
-//! gas of a cavity, free to slip, runs away under its own pressure gradient.
+//! `momentum_exchange`): a cell shares the normal velocity in full where the solid's spread
+//! volume fraction is one half or more (the S1 spread puts the sharp surface at one half),
+//! not at all below one quarter (a cell wholly outside the sharp surface), linearly
+//! between; only liquids slip (fluids of at least 1% of the solid's density): a gas stays
+//! locked, since it carries too little momentum to matter and the near-vacuum gas of a
+//! cavity, free to slip, runs away under its own pressure gradient; and a fluid trace (below
+//! 1e-3 of the cell) in a cell a body fills stays locked to the body.
 //!
 //! Measured (`coupling/tests/projectile_into_water.rs`, a steel cylinder at 600 m/s into
 //! water, no plate): the fitted drag coefficient is 5.35 (radius/dx 1.9) and 4.04 (2.9)
-//! locked, 1.52 and 1.43 with slip, against 0.82 for a flat disc cavitator.
+//! locked; with slip 0.806 and 0.808 (radius/dx 1.9 and 2.9, an 18 cm wide tank, fitted
+//! over 4 to 12 cm of path), against 0.82 for a flat disc cavitator.
 
 use grid::Grid;
 

@@ -276,6 +276,18 @@ pub(crate) fn equilibrate_cell(
                 }
                 p = next;
             }
+            // However the iteration ended: still short of volume with the pressure within
+            // 1e-12 Pa of the cavitation cut-off (the root of a gas trace of 1e-190 kg lies
+            // below any representable pressure; the bracket closes among subnormal numbers),
+            // the cell has cavitated, the rest is void.
+            if let Some(pc) = inp.cavitation
+                && void == 0.0
+                && last_r < -1e-12
+                && last_p - pc <= 1e-12 * pc.abs().max(1.0)
+            {
+                p = last_p;
+                void = -last_r;
+            }
             let _ = lo_open;
         }
     }
@@ -405,12 +417,16 @@ fn bisect(lo: f64, hi: f64, p: f64) -> f64 {
     match (lo.is_finite(), hi.is_finite()) {
         // A positive bracket spanning orders of magnitude is bisected in ln p: a cell a
         // solid fills but for a 1e-30 kg trace of gas has its root near 1e-30 Pa, which
-        // arithmetic halving from 1e5 Pa reaches only after about 115 steps.
+        // arithmetic halving from 1e5 Pa reaches only after about 115 steps. From a bracket
+        // open down to 0 the descent is by 1e-16 per step: a root near 1e-176 Pa (a gas
+        // trace of 1e-142 kg) is then bracketed after 12 steps, where 1e-4 took 45 and
+        // left too few for the bisection in ln p.
         (true, true) if lo >= 0.0 && hi > 4.0 * lo => {
             if lo > 0.0 {
-                (lo * hi).sqrt()
+                // (not sqrt(lo hi): the product of 2.6e-186 and 1.1e-170 underflows to 0)
+                lo.sqrt() * hi.sqrt()
             } else {
-                hi * 1e-4
+                hi * 1e-16
             }
         }
         (true, true) => 0.5 * (lo + hi),
@@ -599,5 +615,32 @@ mod tests {
                 r.pressure
             );
         }
+    }
+
+    #[test]
+    fn a_gas_trace_with_its_root_near_1e_minus_176_pa_converges() {
+        // Captured (a 3 mm grid inside a steel cylinder): 7.65e-142 kg of air in a cell of
+        // 2.7e-8 m^3 that the solid fills but for 2.1e-5 at 0 Pa, from a starting pressure
+        // of 1.08e6 Pa. The root is near 1e-186 Pa: the geometric mean of the bracket
+        // underflowed to 0 there, and the iteration cycled between 0 and 1e-186 Pa.
+        let air = Eos::IdealGas(IdealGas::air_isentrope(1.2, 101_325.0));
+        let solid = SolidInCell {
+            theta0: 9.99974951473916e-1,
+            kappa: 6.3e-12,
+            p_ref: 5.779161870477223e5,
+            mass: 2.1148647245593962e-4 / 2.7e-8,
+        };
+        let (r, th) = run_from(
+            1.0780098903960153e6,
+            100,
+            &[air],
+            &[7.653830200678648e-142 / 2.7e-8],
+            &[0.0],
+            &[solid],
+            Some(0.0),
+        );
+        let sum: f64 = th.iter().sum::<f64>() + r.void_fraction;
+        assert!((sum - 1.0).abs() <= 1e-12, "sum {sum}, p {}", r.pressure);
+        assert!(r.pressure >= 0.0 && r.pressure < 1e-100, "p {}", r.pressure);
     }
 }

@@ -913,7 +913,18 @@ impl IceSolver {
                             iterations: f.iterations,
                             last_pressure: f.last_pressure,
                             residual: f.residual,
-                            reason: f.reason,
+                            reason: {
+                                // the Lagrangian materials' part of the cell and the guess
+                                let mut r = f.reason;
+                                for q in sol[..ns].iter().filter(|q| q.theta0 > 0.0) {
+                                    r += &format!(
+                                        "; solid: volume fraction {:e} at {:e} Pa, \
+                                         compressibility {:e} 1/Pa, mass {:e} kg",
+                                        q.theta0, q.p_ref, q.kappa, q.mass
+                                    );
+                                }
+                                r + &format!("; starting pressure {:e} Pa", guess[c])
+                            },
                             materials: mats,
                         },
                     ))
@@ -1190,7 +1201,7 @@ impl IceSolver {
                                     .fold((0.0, 0.0), |acc, k| (acc.0 + wmass[k], acc.1 + wth[k]));
                                 let rho_fluid = if tf > 0.0 { mf / tf } else { 0.0 };
                                 for q in 0..ns {
-                                    if !slips_against(rho_fluid, wrho[nm + q]) {
+                                    if !slips_against(rho_fluid, tf, wrho[nm + q]) {
                                         continue;
                                     }
                                     weight[nm + q] = surface_reach(wth[nm + q])
@@ -1703,7 +1714,7 @@ impl IceSolver {
                 let rho_fluid = if tf > 0.0 { mf / (v * tf) } else { 0.0 };
                 let mut reach = [1.0; MAX_MATERIALS];
                 for q in nm..nmt {
-                    if !slips_against(rho_fluid, rho0[base + q]) {
+                    if !slips_against(rho_fluid, tf, rho0[base + q]) {
                         normal[q] = [0.0; 3];
                     }
                     reach[q] = surface_reach(theta[base + q] / theta_sum);
@@ -2429,18 +2440,31 @@ fn face_slip_weight(a: usize, sides: [(f64, [f64; 3]); 2]) -> f64 {
 /// cannot run away from the solid: the near-vacuum gas of a cavity behind a projectile,
 /// free to slip, reached 1e5 m/s from its own pressure gradient (`-grad p / rho` with
 /// `rho` near 0), which the step then had to follow.
-fn slips_against(rho_fluid: f64, rho_solid: f64) -> bool {
-    rho_fluid >= 0.01 * rho_solid
+///
+/// And only a group that holds at least 1e-3 of the cell (or face): a trace of fluid in a
+/// cell a body fills is part of the body. Free to slip, such a trace (2e-5 of a cell of
+/// water inside a steel cylinder, where the point noise of the body's volume fraction made
+/// a surface normal) was accelerated tangentially to 2.4e11 m/s and took the time step to
+/// 5e-15 s.
+fn slips_against(rho_fluid: f64, theta_fluid: f64, rho_solid: f64) -> bool {
+    rho_fluid >= 0.01 * rho_solid && theta_fluid >= 1e-3
 }
 
 /// How far the fluids and a slipping solid share their normal velocity in a cell (or at a
-/// face) where the solid holds the volume fraction `theta`: fully from `theta = 1/2` on,
-/// in proportion below. The S1 transfer spreads a sharp surface over about two cells,
-/// symmetrically about the surface, so the surface lies where the spread fraction is 1/2;
-/// a cell that the footprint reaches with less holds mostly fluid outside the body, and
-/// locking it would move the body's surface out by a cell.
+/// face) where the solid holds the spread volume fraction `theta`: not at all up to
+/// `theta = 1/4`, fully from `theta = 1/2` on, linearly between (`4 theta - 1`).
+///
+/// The S1 transfer (point to vertex, vertex to cell by eighths) spreads a sharp surface into
+/// a ramp three cells wide, symmetric about the surface: a cell whose centre lies on the
+/// surface holds `theta = 1/2`, a cell that touches the surface from outside `1/4`, one a
+/// cell further out `1/16`. So a cell below `1/4` lies wholly in the fluid and shares
+/// nothing; from `1/4` to `1/2` the surface enters it, and it shares in proportion to the
+/// part of its volume on the body's side of its centre. Sharing already from `theta = 0`
+/// (as `2 theta`) widened the body by about a cell: a steel cylinder of 1.9 cells in radius
+/// at 600 m/s into water then decelerated as with C_d = 1.53 against the disc's 0.82; with
+/// this rule 0.81 (a step at 1/2, sharing only from the centre on, gives 0.61).
 fn surface_reach(theta: f64) -> f64 {
-    (2.0 * theta).clamp(0.0, 1.0)
+    (4.0 * theta - 1.0).clamp(0.0, 1.0)
 }
 
 #[cfg(test)]

@@ -946,9 +946,13 @@ impl<M: StressUpdate> PlateBody<M> {
                     // response; on the fine wing-tank grid a failed point's thickness grew
                     // as (1 + dt d33) per step to 4e187 m, and its rotary inertia
                     // overflowed.)
+                    // Thickness and area grow as exp(dt d33) and exp(dt tr d): the exact
+                    // solution over the step at a constant rate, positive however large
+                    // the compression (the linear factor 1 + dt d would turn negative past
+                    // dt d = -1).
                     if !all_failed {
-                        hs[q] = h * (1.0 + dt * d33);
-                        areas[q] *= 1.0 + dt * (a_part[0][0] + a_part[1][1] + a_part[2][2]);
+                        hs[q] = h * (dt * d33).exp();
+                        areas[q] *= (dt * (a_part[0][0] + a_part[1][1] + a_part[2][2])).exp();
                     }
                     fails[q] = all_failed;
                     // rotation rate: FLIP/PIC, perpendicular to n, normal update, frame term
