@@ -120,6 +120,33 @@ pub fn coupled_with(
     u: [f64; 3],
     transfer: SolidToCells,
 ) -> Simulation {
+    coupled_with_numerics(
+        grid,
+        boundaries,
+        fluid,
+        config,
+        solid,
+        p,
+        u,
+        Numerics {
+            solid_to_cells: transfer,
+            ..Numerics::default()
+        },
+    )
+}
+
+/// [`coupled`] with the given numerics.
+pub fn coupled_with_numerics(
+    grid: &Grid,
+    boundaries: Boundaries,
+    fluid: Eos,
+    config: IceConfig,
+    solid: SolidMaterial,
+    p: impl Fn([f64; 3]) -> f64,
+    u: [f64; 3],
+    numerics: Numerics,
+) -> Simulation {
+    let transfer = numerics.solid_to_cells;
     let cell_p: Vec<f64> = (0..grid.num_cells())
         .map(|c| {
             let n = grid.cells();
@@ -135,10 +162,7 @@ pub fn coupled_with(
     SimulationBuilder::new(*grid, boundaries)
         .ice(ice)
         .solid(solid.name.clone(), solid.body, solid.equilibration.eos)
-        .numerics(Numerics {
-            solid_to_cells: transfer,
-            ..Numerics::default()
-        })
+        .numerics(numerics)
         .build()
         .unwrap()
 }
