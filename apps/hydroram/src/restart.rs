@@ -71,6 +71,7 @@ pub fn write(sim: &Simulation, progress: &OutputProgress, path: &Path) -> Result
     c.put_u64("ledger.steps", &[l.steps as u64]);
     c.put_f64("ledger.max_mass_drift", &[l.max_mass_drift]);
     c.put_f64("ledger.outflow", &outflow_array(&l.outflow));
+    c.put_f64("ledger.energy_floor", &[l.energy_floor]);
     c.put_f64("ledger.constraint_impulse", &l.constraint_impulse);
     if let Some(ice) = &sim.ice {
         let st = &ice.state;
@@ -86,6 +87,7 @@ pub fn write(sim: &Simulation, progress: &OutputProgress, path: &Path) -> Result
             "ice.boundary_outflow",
             &outflow_array(&ice.boundary_outflow),
         );
+        c.put_f64("ice.energy_floor_added", &[ice.energy_floor_added]);
     }
     for (b, s) in sim.solids.iter().enumerate() {
         let p = &s.body.points;
@@ -183,6 +185,8 @@ pub fn restore(sim: &mut Simulation, path: &Path) -> Result<OutputProgress, Stri
         max_mass_drift: one("ledger.max_mass_drift")?,
         outflow: outflow_from(&f64s("ledger.outflow", Some(5))?),
         constraint_impulse: to3(&f64s("ledger.constraint_impulse", Some(3))?),
+        // absent from checkpoints written before the energy floor existed
+        energy_floor: one("ledger.energy_floor").unwrap_or(0.0),
     };
     if let Some(ice) = &mut sim.ice {
         let st = &ice.state;
@@ -203,6 +207,7 @@ pub fn restore(sim: &mut Simulation, path: &Path) -> Result<OutputProgress, Stri
         let void_fraction = f64s("ice.void_fraction", Some(lens[5]))?;
         let impulse = to3(&f64s("ice.boundary_impulse", Some(3))?);
         let outflow = outflow_from(&f64s("ice.boundary_outflow", Some(5))?);
+        let floor = one("ice.energy_floor_added").unwrap_or(0.0);
         let st = &mut ice.state;
         st.time = time;
         st.mass = mass;
@@ -213,6 +218,7 @@ pub fn restore(sim: &mut Simulation, path: &Path) -> Result<OutputProgress, Stri
         st.void_fraction = void_fraction;
         ice.boundary_impulse = impulse;
         ice.boundary_outflow = outflow;
+        ice.energy_floor_added = floor;
     } else if c.f64("ice.mass").is_some() {
         return Err(format!(
             "{where_}: the checkpoint has Eulerian materials, this scene has none"

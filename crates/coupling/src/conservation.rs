@@ -141,6 +141,9 @@ pub struct ConservationLedger {
     pub constraint_impulse: [f64; 3],
     /// What left through the open faces (negative: came in).
     pub outflow: ice::BoundaryOutflow,
+    /// Energy added to keep ideal gases' internal energy positive after advection
+    /// ([`ice::IceSolver::energy_floor_added`]), a source.
+    pub energy_floor: f64,
     /// Steps recorded.
     pub steps: usize,
     /// Largest relative mass change seen at any step.
@@ -210,11 +213,12 @@ impl ConservationLedger {
         })
     }
 
-    /// `E - E0 - gravity work + outflow`: the energy not accounted for by the named sources
+    /// `E - E0 - gravity work + outflow - energy floor`: the energy not accounted for by the named sources
     /// (dissipation that no material stores when `<= 0`, energy created, an error, when
     /// `> 0`; and what is not counted: see the module docs).
     pub fn energy_imbalance(&self) -> f64 {
         self.current.energy() - self.initial.energy() - self.gravity_work + self.outflow.energy
+            - self.energy_floor
     }
 
     /// The energy dissipated and not stored, `min(energy_imbalance, 0)` (<= 0).
@@ -231,7 +235,7 @@ impl ConservationLedger {
     pub fn summary(&self) -> String {
         let p = self.momentum_imbalance();
         format!(
-            "conservation over {} steps:\n  mass     {:.12e} kg (initial {:.12e}, out through open faces {:.6e}, relative imbalance {:.2e}, largest {:.2e})\n  momentum [{:.6e}, {:.6e}, {:.6e}] kg m/s; gravity impulse [{:.6e}, {:.6e}, {:.6e}]; boundary impulse [{:.6e}, {:.6e}, {:.6e}]; vertex constraints [{:.6e}, {:.6e}, {:.6e}]; out through open faces [{:.6e}, {:.6e}, {:.6e}]; imbalance [{:.3e}, {:.3e}, {:.3e}]\n  energy   {:.6e} J (kinetic {:.6e}, internal {:.6e}; initial {:.6e}); gravity work {:.6e}; out through open faces {:.6e}; dissipated, not stored {:.3e} (heat of shocks, advection and the inelastic exchange that no material carries; <= 0); imbalance {:.3e}{}",
+            "conservation over {} steps:\n  mass     {:.12e} kg (initial {:.12e}, out through open faces {:.6e}, relative imbalance {:.2e}, largest {:.2e})\n  momentum [{:.6e}, {:.6e}, {:.6e}] kg m/s; gravity impulse [{:.6e}, {:.6e}, {:.6e}]; boundary impulse [{:.6e}, {:.6e}, {:.6e}]; vertex constraints [{:.6e}, {:.6e}, {:.6e}]; out through open faces [{:.6e}, {:.6e}, {:.6e}]; imbalance [{:.3e}, {:.3e}, {:.3e}]\n  energy   {:.6e} J (kinetic {:.6e}, internal {:.6e}; initial {:.6e}); gravity work {:.6e}; out through open faces {:.6e}{}; dissipated, not stored {:.3e} (heat of shocks, advection and the inelastic exchange that no material carries; <= 0); imbalance {:.3e}{}",
             self.steps,
             self.current.mass,
             self.initial.mass,
@@ -262,6 +266,14 @@ impl ConservationLedger {
             self.initial.energy(),
             self.gravity_work,
             self.outflow.energy,
+            if self.energy_floor != 0.0 {
+                format!(
+                    "; added to keep gases' internal energy positive {:.3e}",
+                    self.energy_floor
+                )
+            } else {
+                String::new()
+            },
             self.energy_dissipated(),
             self.energy_created(),
             if self.energy_created() > 0.0 {

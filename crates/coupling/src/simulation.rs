@@ -402,7 +402,7 @@ impl StageSeconds {
 /// solid points with their step counts, and the plate points (work arrays are rebuilt by the
 /// step, so they are not copied).
 type Snapshot = (
-    Option<(ice::IceState, [f64; 3], ice::BoundaryOutflow)>,
+    Option<(ice::IceState, [f64; 3], ice::BoundaryOutflow, f64)>,
     Vec<(mpm::SolidPoints, usize)>,
     Vec<mpm::plate_points::PlatePoints>,
 );
@@ -617,9 +617,14 @@ impl Simulation {
 
     fn snapshot(&self) -> Snapshot {
         (
-            self.ice
-                .as_ref()
-                .map(|i| (i.state.clone(), i.boundary_impulse, i.boundary_outflow)),
+            self.ice.as_ref().map(|i| {
+                (
+                    i.state.clone(),
+                    i.boundary_impulse,
+                    i.boundary_outflow,
+                    i.energy_floor_added,
+                )
+            }),
             self.solids
                 .iter()
                 .map(|s| (s.body.points.clone(), s.body.steps_taken()))
@@ -629,10 +634,11 @@ impl Simulation {
     }
 
     fn restore(&mut self, s: &Snapshot) {
-        if let (Some(ice), Some((state, impulse, outflow))) = (self.ice.as_mut(), &s.0) {
+        if let (Some(ice), Some((state, impulse, outflow, floor))) = (self.ice.as_mut(), &s.0) {
             ice.state.clone_from(state);
             ice.boundary_impulse = *impulse;
             ice.boundary_outflow = *outflow;
+            ice.energy_floor_added = *floor;
         }
         for (b, (points, steps)) in self.solids.iter_mut().zip(&s.1) {
             b.body.points.clone_from(points);
@@ -722,6 +728,9 @@ impl Simulation {
             energy: now.energy - was.energy,
         };
         self.outflow_recorded = now;
+        if let Some(ice) = &self.ice {
+            self.ledger.energy_floor = ice.energy_floor_added;
+        }
         self.ledger.record(
             choice.dt,
             self.gravity,

@@ -199,6 +199,9 @@ pub struct IceSolver {
     pub boundary_impulse: [f64; 3],
     /// Accumulated flow out through the open (outflow) domain faces (negative for inflow).
     pub boundary_outflow: BoundaryOutflow,
+    /// Energy added so far to keep ideal gases' internal energy positive after advection (J):
+    /// see [`IceSolver::step_eulerian`]'s advection; a named source of the energy ledger.
+    pub energy_floor_added: f64,
     scratch: Scratch,
 }
 
@@ -303,6 +306,7 @@ impl IceSolver {
             absent_energy: vec![0.0; nm],
             boundary_impulse: [0.0; 3],
             boundary_outflow: BoundaryOutflow::default(),
+            energy_floor_added: 0.0,
             scratch: Scratch::default(),
         })
     }
@@ -2250,6 +2254,37 @@ impl IceSolver {
                 material: self.materials[k].name.clone(),
                 what,
             });
+        }
+        // The ideal gases' internal energy stays positive: total energy and momentum are
+        // advected separately, so `E/m - u^2/2` of a gas beside a fast liquid jet can come
+        // out negative (seen: air at -270 Pa below the ruptured bottom panel of the finer
+        // wing tank), where its equation of state has no state at all. Such an entry is
+        // raised to 1e-3 of the gas's reference specific energy (a fraction of a kelvin for
+        // air) and the energy added is counted (sequentially: the same sum for any thread
+        // count).
+        if thermal {
+            let mut added = 0.0;
+            for k in 0..nm {
+                if !matches!(self.materials[k].eos, Eos::IdealGas(_)) {
+                    continue;
+                }
+                let floor = 1e-3 * self.absent_energy[k].max(0.0);
+                let st = &mut self.state;
+                for c in 0..l.num_cells() {
+                    let i = c * nm + k;
+                    let m = st.mass[i];
+                    if m > 0.0 {
+                        let p = &st.momentum[3 * i..3 * i + 3];
+                        let ke = 0.5 * (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) / m;
+                        let e_min = m * floor + ke;
+                        if st.energy[i] < e_min {
+                            added += e_min - st.energy[i];
+                            st.energy[i] = e_min;
+                        }
+                    }
+                }
+            }
+            self.energy_floor_added += added;
         }
         // Boundary impulse (Cartesian): -dt sum over boundary faces of A p_f n.
         if l.cartesian {
