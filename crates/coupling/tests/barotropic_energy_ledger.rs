@@ -14,8 +14,8 @@
 //!   piston's kinetic energy becomes the air's compression energy and comes back as the air
 //!   pushes it out again; the remainder is what the coupled step dissipates.
 mod common;
-use common::{P_ATM, coupled_with, solid_box, solid_eos, solid_material};
-use constitutive::{Closure, Eos, IdealGas, MieGruneisen, SolidModel, Tait};
+use common::{P_ATM, air, coupled_with, solid_box, solid_eos, solid_material};
+use constitutive::{Eos, IdealGas, MieGruneisen, SolidModel, Tait};
 use coupling::SimulationBuilder;
 use coupling::conservation::barotropic_fluid_energy;
 use grid::{Boundaries, BoundaryKind, Grid};
@@ -445,17 +445,7 @@ fn piston_into_air(h: f64, t_end: f64) -> Piston {
         faces,
     );
     let solid = solid_material("piston", body, solid_eos(&steel, rho));
-    let gas = Eos::IdealGas(
-        IdealGas::new(
-            1.4,
-            718.0,
-            Closure::Isentrope {
-                rho_ref: 1.2,
-                p_ref: P_ATM,
-            },
-        )
-        .unwrap(),
-    );
+    let gas = air();
     let config = IceConfig {
         thermal: false,
         exchange: MomentumExchange::Infinite,
