@@ -393,7 +393,10 @@ pub fn ice_of(
             .unwrap_or(0);
         let mut init = painted[k].clone();
         if let Some(&sf) = solid_fraction.get(cell) {
-            let left = (1.0 - sf).max(1e-8);
+            // what the Lagrangian materials leave, and no trace where they fill the cell:
+            // a trace there overfills it, and the solid takes the excess up as a
+            // compression (1e-8 of a cell is 1.6 kPa in steel)
+            let left = (1.0 - sf).max(0.0);
             for m in &mut init.materials {
                 m.volume_fraction *= left;
             }

@@ -103,41 +103,45 @@ fn still_water(n: [usize; 3], steps: usize, with_block: bool, slip: bool) -> (f6
             .build()
             .unwrap()
     };
+    // the largest speeds and pressure error over every step, not only at the end
+    let (mut umax, mut umax_s, mut dp) = (0.0f64, 0.0f64, 0.0f64);
     for _ in 0..steps {
         sim.step_towards(1.0).unwrap();
+        let ice = sim.ice.as_ref().unwrap();
+        for c in 0..grid.num_cells() {
+            // where there is water: the cells the block fills start without any, and what
+            // advection leaves there (1e-30 kg/m3, its velocity the quotient of two
+            // round-off residues) is no water
+            let u = ice.velocity(c);
+            if ice.volume_fraction(0, c) >= 1e-6 {
+                umax = umax.max((u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt());
+            }
+            let z = ice.layout().center(c)[2];
+            dp = dp.max((ice.pressure(c) / hydro(z) - 1.0).abs());
+        }
+        if let Some(s) = sim.solids.first() {
+            for u in &s.body.points.velocity {
+                umax_s = umax_s.max((u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt());
+            }
+        }
     }
-    let ice = sim.ice.as_ref().unwrap();
-    let mut umax = 0.0f64;
-    let mut dp = 0.0f64;
-    for c in 0..grid.num_cells() {
-        let u = ice.velocity(c);
-        umax = umax.max((u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt());
-        let z = ice.layout().center(c)[2];
-        dp = dp.max((ice.pressure(c) / hydro(z) - 1.0).abs());
-    }
-    let umax_s = sim.solids.first().map_or(0.0, |s| {
-        s.body
-            .points
-            .velocity
-            .iter()
-            .map(|u| (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt())
-            .fold(0.0, f64::max)
-    });
     (umax, umax_s, dp)
 }
 
 /// Fast size. The pressure must be hydrostatic within the 0.5%, the water alone must
 /// stay at rest (below 1e-9 m/s: the Eulerian solver balances its hydrostatic column), and
-/// with the block the velocities stay below the 1e-6 m/s. The block is seeded at rest
-/// under its hydrostatic prestress (each point's density the EOS's at its own depth), and its
-/// reference pressure in a cell is the cell pressure plus its points' excess over the fluid
-/// pressure around them, so points that reach a cell from another depth do not push on it.
+/// with the block the velocities of water and block stay below the 1e-6 m/s at every
+/// step, with the seed's locked exchange and with free slip (the default). The block is
+/// seeded at rest under its hydrostatic prestress (each point's density the EOS's at its own
+/// depth), and its reference pressure in a cell is the cell pressure plus its points' excess
+/// over the fluid pressure around them, so points that reach a cell from another depth do not
+/// push on it. The cells the block fills hold no water: a trace of 1e-8 of a cell there
+/// overfilled them, the rubber took it up as a compression of 1e-8 (3.3 Pa), and the block
+/// rang at 1.1e-6 m/s and the water in its skin cells at 2.3e-6 m/s. The water's speed is
+/// taken where it holds at least 1e-6 of a cell.
 ///
-/// With the seed's locked exchange the velocities stay below 1e-6 m/s (measured 9.0e-8 in
-/// the water, 3.4e-7 in the block). With free slip (the default)
-/// the cells that the block's S1 spread reaches below a quarter share nothing with it, and
-/// the water there reaches 2.3e-6 m/s: above the 1e-6, asserted below 5e-6 and
-/// stated as a gap.
+/// Measured: 1.7e-10 m/s (water) and 2.2e-10 m/s (block) with free slip, 8.4e-11 and
+/// 1.2e-10 m/s locked.
 #[test]
 fn still_water_with_an_immersed_block_stays_nearly_at_rest() {
     let (u0, _, dp0) = still_water([8, 1, 12], 1000, false, true);
@@ -158,16 +162,19 @@ fn still_water_with_an_immersed_block_stays_nearly_at_rest() {
     );
     assert!(u0 < 1e-9, "water alone moves: {u0}");
     assert!(uf < 1e-6 && us < 1e-6, "velocities {uf} {us}");
-    assert!(sf < 5e-6 && ss < 5e-6, "velocities with slip {sf} {ss}");
+    assert!(sf < 1e-6 && ss < 1e-6, "velocities with slip {sf} {ss}");
 }
 
 #[test]
 #[ignore = "full size: cargo xtask verify"]
 fn verify_still_water() {
-    let (uf, us, dp) = still_water([16, 1, 24], 1000, true, false);
-    println!(
-        "verify: coupling still water 16x24, 1000 steps: max |u| fluid {uf:.3e} m/s, block {us:.3e} m/s, max |p/p_hydro - 1| {dp:.3e}"
-    );
-    assert!(dp < 5e-3, "pressure {dp}");
-    assert!(uf < 1e-6 && us < 1e-6, "velocities {uf} {us}");
+    for slip in [false, true] {
+        let (uf, us, dp) = still_water([16, 1, 24], 1000, true, slip);
+        let exchange = if slip { "free slip" } else { "locked exchange" };
+        println!(
+            "verify: coupling still water 16x24, {exchange}, 1000 steps: max |u| fluid {uf:.3e} m/s, block {us:.3e} m/s, max |p/p_hydro - 1| {dp:.3e}"
+        );
+        assert!(dp < 5e-3, "pressure {dp}");
+        assert!(uf < 1e-6 && us < 1e-6, "velocities {uf} {us}");
+    }
 }

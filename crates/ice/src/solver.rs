@@ -2202,12 +2202,33 @@ impl IceSolver {
                     // Round-off residues (negative or below 1e-100 of the cell's mass, where
                     // specific values would overflow) are dropped. The scale is the larger of
                     // the fluids' mass after and before the step: a cell whose trace of fluid
-                    // all left through its faces keeps a round-off residue of what it held.
+                    // all left through its faces keeps a round-off residue of what it held;
+                    // for the positive ones also all the cell holds, Lagrangian materials
+                    // included (seen: 1e-305 kg of water in a cell a solid block fills).
                     let cell_mass: f64 = new_mass[..nm]
                         .iter()
                         .map(|x| x.max(0.0))
                         .sum::<f64>()
                         .max(mass_all[c * nmt..c * nmt + nm].iter().sum::<f64>());
+                    // A fluid below 1e-12 of all the cell holds (its Lagrangian materials
+                    // included) is what round-off left of fluxes that cancel: its momentum
+                    // and energy are residues of sums 1e12 times larger, and their quotients
+                    // no velocity (seen: 1e26 m/s for 1e-35 kg of water in a cell a solid
+                    // block fills, which then made a slipping block's velocity non-finite).
+                    // Such a residue moves with the cell's Lagrangian-phase velocity, in its
+                    // material's reference state.
+                    let all_mass: f64 = mass_all[c * nmt..(c + 1) * nmt].iter().sum();
+                    let residue = 1e-12 * cell_mass.max(all_mass);
+                    let mut cell_velocity = [0.0; 3];
+                    if all_mass > 0.0 {
+                        for k in 0..nmt {
+                            let i = c * nmt + k;
+                            for d in 0..3 {
+                                cell_velocity[d] += mass_all[i] * vel_l[i * 3 + d];
+                            }
+                        }
+                        cell_velocity = cell_velocity.map(|x| x / all_mass);
+                    }
                     for k in 0..nm {
                         let ik = c * nm + k;
                         let q = [
@@ -2220,9 +2241,18 @@ impl IceSolver {
                         ];
                         let (mut m, mut v) = (q[0], q[4]);
                         if (m < 0.0 && m > -1e-13 * cell_mass)
-                            || (m > 0.0 && m < 1e-100 * cell_mass)
+                            || (m > 0.0 && m < 1e-100 * cell_mass.max(all_mass))
                         {
                             m = 0.0;
+                        }
+                        let mut q = q;
+                        if m > 0.0 && m < residue {
+                            let u = cell_velocity;
+                            for d in 0..3 {
+                                q[1 + d] = m * u[d];
+                            }
+                            q[5] =
+                                m * (absent[k] + 0.5 * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
                         }
                         if m <= 0.0 || v <= 0.0 {
                             v = v.max(0.0);

@@ -158,7 +158,7 @@ pub fn coupled_with_numerics(
         })
         .collect();
     let frac = solid_volume_fractions(grid, &solid, transfer, Some(&cell_p)).unwrap();
-    let ice = ice_around(grid, boundaries, fluid, config, &frac, p, u, 1e-8);
+    let ice = ice_around(grid, boundaries, fluid, config, &frac, p, u, 0.0);
     SimulationBuilder::new(*grid, boundaries)
         .ice(ice)
         .solid(solid.name.clone(), solid.body, solid.equilibration.eos)
