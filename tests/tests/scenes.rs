@@ -147,6 +147,25 @@ fn no_arguments_runs_the_embedded_default() {
     assert!(out.contains("wing tank, seed model"), "{out}");
     assert!(out.contains("run summary: 3 steps"), "{out}");
     assert!(dir.join("probes.csv").exists() && dir.join("fields_0000_plates.vtp").exists());
+    // the energy account at every probe time (every step here): the components by name,
+    // their sum, the ledger's imbalance (zero at the start)
+    let energy = std::fs::read_to_string(dir.join("energy.csv")).unwrap();
+    let mut lines = energy.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time,fluids kinetic,fluids internal,projectile kinetic,projectile internal,tank kinetic,tank internal,energy,energy imbalance"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 4, "{energy}");
+    for r in &rows {
+        let parts: f64 = r[1..7].iter().sum();
+        assert!((r[7] - parts).abs() <= 1e-12 * r[7].abs(), "{r:?}");
+    }
+    assert_eq!(rows[0][0], 0.0);
+    assert_eq!(rows[0][8], 0.0);
+    assert!(rows[0][3] > 0.0 && rows[0][5] == 0.0, "{:?}", rows[0]);
     let _ = std::fs::remove_dir_all(&dir);
     // the embedded text is the fixture
     let fixture =

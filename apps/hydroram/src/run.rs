@@ -3,6 +3,10 @@
 //! and writes
 //!
 //! - `DIR/probes.csv`: one row per probe time ([`output::probes::ProbeWriter`]);
+//! - `DIR/energy.csv`: at the same times, the energy account: kinetic and internal energy of
+//!   the fluids and of each solid and plate (by name), their sum, and the ledger's energy
+//!   imbalance (what the named sources do not explain: `<= 0` dissipated and not stored,
+//!   `> 0` created, an error), so that its history shows when and where energy goes;
 //! - `DIR/fields_NNNN.vti` (cell fields: mixture density, velocity, pressure, each fluid's
 //!   volume fraction), with solids `DIR/fields_NNNN_points.vtp` (point positions, velocity,
 //!   mass, body index), with plates `DIR/fields_NNNN_plates.vtp` (mid-surface positions,
@@ -151,6 +155,18 @@ impl Schedule {
             false
         }
     }
+}
+
+/// One row of `energy.csv`: kinetic and internal energy of each component, their sum, the
+/// ledger's energy imbalance.
+fn energy_row(sim: &Simulation) -> Vec<f64> {
+    let parts = sim.totals_by_component();
+    let total: f64 = parts.iter().map(|(_, t)| t.energy()).sum();
+    parts
+        .iter()
+        .flat_map(|(_, t)| [t.kinetic_energy, t.internal_energy])
+        .chain([total, sim.ledger().energy_imbalance()])
+        .collect()
 }
 
 fn io(e: output::OutputError) -> String {
@@ -323,7 +339,15 @@ pub fn run(
         .collect();
     let ckpt_path = dir.join("checkpoint.ckpt");
     let probes_path = dir.join("probes.csv");
+    let energy_path = dir.join("energy.csv");
     let want_probes = !s.probes.is_empty() && probes_at.active();
+    let energy_names: Vec<String> = sim
+        .totals_by_component()
+        .iter()
+        .flat_map(|(c, _)| [format!("{c} kinetic"), format!("{c} internal")])
+        .chain(["energy".to_string(), "energy imbalance".to_string()])
+        .collect();
+    let mut energy_log: Option<ProbeWriter>;
     let (mut probes, mut probe_rows, mut fields, mut checkpoints);
     if opts.resume {
         let done = restart::restore(sim, &ckpt_path)?;
@@ -335,6 +359,11 @@ pub fn run(
         }
         probes = if want_probes {
             Some(ProbeWriter::resume(&probes_path, &names, t).map_err(io)?)
+        } else {
+            None
+        };
+        energy_log = if probes_at.active() {
+            Some(ProbeWriter::resume(&energy_path, &energy_names, t).map_err(io)?)
         } else {
             None
         };
@@ -362,6 +391,14 @@ pub fn run(
         } else {
             None
         };
+        energy_log = if probes_at.active() {
+            Some(ProbeWriter::create(&energy_path, &energy_names).map_err(io)?)
+        } else {
+            None
+        };
+        if let Some(w) = &mut energy_log {
+            w.record(0.0, &energy_row(sim)).map_err(io)?;
+        }
         probe_rows = 0;
         fields = Vec::new();
         checkpoints = 0;
@@ -411,11 +448,14 @@ pub fn run(
                 start.elapsed().as_secs_f64()
             );
         }
-        if let Some(w) = &mut probes
-            && probes_at.due(t)
-        {
-            w.record(t, &gauges.values(sim)).map_err(io)?;
-            probe_rows += 1;
+        if probes_at.active() && probes_at.due(t) {
+            if let Some(w) = &mut probes {
+                w.record(t, &gauges.values(sim)).map_err(io)?;
+                probe_rows += 1;
+            }
+            if let Some(w) = &mut energy_log {
+                w.record(t, &energy_row(sim)).map_err(io)?;
+            }
         }
         if fields_at.due(t) {
             let f = write_fields(sim, dir, fields.len())?;

@@ -512,7 +512,15 @@ impl Simulation {
 
     /// Totals over every material.
     pub fn totals(&self) -> Totals {
-        let mut t = Totals::default();
+        self.totals_by_component()
+            .iter()
+            .fold(Totals::default(), |t, (_, c)| t.plus(c))
+    }
+
+    /// The totals of each component: `"fluids"` (every Eulerian material) when there are
+    /// any, then each solid and each plate under its name, in that order.
+    pub fn totals_by_component(&self) -> Vec<(String, Totals)> {
+        let mut out = Vec::with_capacity(1 + self.solids.len() + self.plates.len());
         if let Some(ice) = &self.ice {
             let nm = ice.num_materials();
             let st = &ice.state;
@@ -534,27 +542,33 @@ impl Simulation {
                     ice.total_energy() - ke
                 },
             };
-            t = t.plus(&e);
+            out.push(("fluids".to_string(), e));
         }
         for s in &self.solids {
             let p = &s.body.points;
-            t = t.plus(&Totals {
-                mass: p.total_mass(),
-                momentum: p.momentum(),
-                kinetic_energy: p.kinetic_energy(),
-                internal_energy: p.strain_energy(),
-            });
+            out.push((
+                s.name.clone(),
+                Totals {
+                    mass: p.total_mass(),
+                    momentum: p.momentum(),
+                    kinetic_energy: p.kinetic_energy(),
+                    internal_energy: p.strain_energy(),
+                },
+            ));
         }
         for q in &self.plates {
             let p = &q.body.points;
-            t = t.plus(&Totals {
-                mass: p.mass.iter().sum(),
-                momentum: p.momentum(),
-                kinetic_energy: q.body.kinetic_energy(),
-                internal_energy: p.internal_energy.iter().sum(),
-            });
+            out.push((
+                q.name.clone(),
+                Totals {
+                    mass: p.mass.iter().sum(),
+                    momentum: p.momentum(),
+                    kinetic_energy: q.body.kinetic_energy(),
+                    internal_energy: p.internal_energy.iter().sum(),
+                },
+            ));
         }
-        t
+        out
     }
 
     /// The impulse the domain boundaries have given the Eulerian materials so far (zero
