@@ -322,6 +322,7 @@ struct Scratch {
     cell_sums: CellSums,
     solid_pressure: Vec<f64>,
     dv: Vec<[f64; 3]>,
+    dv_cells: Vec<[f64; 3]>,
 }
 
 /// What one accepted step did.
@@ -1020,7 +1021,36 @@ impl Simulation {
             let ns = self.solids.len();
             for (q, s) in self.solids.iter_mut().enumerate() {
                 let lm = &self.lagrangian[q];
-                cell_change_to_vertices(&grid, &lm.velocity_change, Some(&lm.mass), &mut sc.dv)?;
+                // The body's internal force acts on its own vertices, as in MPM alone, and
+                // the cells hand back the rest of their change: pressure force, gravity,
+                // exchange (Uintah's MPMICE splits the same way). The work of the force on
+                // the vertex velocities is then the stress power the points store. Handed
+                // through the cells (vertex to cell by eighths, the change back by the mean
+                // of the cells around each vertex) the force was smoothed while the points'
+                // rate of deformation was not, and the two no longer paired: a steel
+                // cylinder driven into water against a wall stored 2.6 times the kinetic
+                // energy it lost (the finer wing tank's ledger: 1.2e4 J created).
+                sc.dv_cells.clear();
+                sc.dv_cells.extend(
+                    lm.velocity_change
+                        .iter()
+                        .zip(&lm.stress_acceleration)
+                        .map(|(d, a)| std::array::from_fn(|k| d[k] - dt * a[k])),
+                );
+                cell_change_to_vertices(&grid, &sc.dv_cells, Some(&lm.mass), &mut sc.dv)?;
+                let nearest = s.body.settings.mass_rule == mpm::VertexMassRule::NearestVertex;
+                for (d, v) in sc.dv.iter_mut().zip(&s.body.field.sums) {
+                    let m = if nearest && v.nearest_mass > 0.0 {
+                        v.nearest_mass
+                    } else {
+                        v.mass
+                    };
+                    if v.mass > 0.0 {
+                        for k in 0..3 {
+                            d[k] += dt * v.internal_force[k] / m;
+                        }
+                    }
+                }
                 s.body
                     .set_velocity_change(&sc.dv)
                     .map_err(|e| mpm_error(&s.name, e))?;

@@ -257,6 +257,16 @@ fn projectile_with(dx: f64, depth_end: f64, opt: Options) -> Measured {
                 -nose,
                 v
             );
+            let parts: Vec<String> = sim
+                .totals_by_component()
+                .iter()
+                .map(|(c, t)| format!("{c} {:.4e} + {:.4e}", t.kinetic_energy, t.internal_energy))
+                .collect();
+            println!(
+                "  energy: {}; imbalance {:.4e}",
+                parts.join(", "),
+                sim.ledger().energy_imbalance()
+            );
         }
         steps += 1;
     }
