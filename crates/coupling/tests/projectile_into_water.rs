@@ -50,6 +50,10 @@ struct Measured {
     cavity: f64,
     mass_drift: f64,
     steps: usize,
+    /// The largest energy imbalance of the ledger over the run (> 0: energy created) and
+    /// the initial energy (J).
+    max_energy_imbalance: f64,
+    initial_energy: f64,
     /// The final state: Eulerian, projectile points, plate points.
     state: FinalState,
 }
@@ -66,6 +70,9 @@ struct Options {
     bottom: f64,
     /// The drag fit starts at this nose depth (m).
     fit_from: f64,
+    /// The tank's bottom is a wall for the cylinder too (a symmetry plane of its points),
+    /// so that it can come to rest on it.
+    wall_below: bool,
 }
 
 const THROUGH_PLATE: Options = Options {
@@ -75,6 +82,7 @@ const THROUGH_PLATE: Options = Options {
     half: 0.06,
     bottom: 0.3,
     fit_from: 0.023,
+    wall_below: false,
 };
 
 const NO_PLATE: Options = Options {
@@ -100,6 +108,9 @@ fn projectile_with(dx: f64, depth_end: f64, opt: Options) -> Measured {
     let mut sym = DomainFaces::free();
     sym.lower[0] = FaceCondition::Symmetry;
     sym.lower[1] = FaceCondition::Symmetry;
+    if opt.wall_below {
+        sym.lower[2] = FaceCondition::Symmetry;
+    }
     // the projectile: a flat-nosed cylinder, nose 2 cells above the plate
     let z_nose = 2.0 * dx;
     let steel = SolidModel::j2(200e9, 0.29, 248e6, 202e6).unwrap();
@@ -206,6 +217,8 @@ fn projectile_with(dx: f64, depth_end: f64, opt: Options) -> Measured {
         .build()
         .unwrap();
     let mass0 = sim.totals().mass;
+    let initial_energy = sim.totals().energy();
+    let mut max_energy_imbalance = 0.0f64;
     let mut path = Vec::new();
     let mut steps = 0;
     let t_max = 2.0 * (z_nose + depth_end) / v0;
@@ -222,6 +235,7 @@ fn projectile_with(dx: f64, depth_end: f64, opt: Options) -> Measured {
             break;
         }
         let summary = sim.step_towards(t_max).unwrap().clone();
+        max_energy_imbalance = max_energy_imbalance.max(sim.ledger().energy_imbalance());
         if std::env::var("PROJECTILE_TRACE").is_ok() && steps % 20 == 0 {
             let ice = sim.ice.as_ref().unwrap();
             let l = ice.layout();
@@ -347,6 +361,8 @@ fn projectile_with(dx: f64, depth_end: f64, opt: Options) -> Measured {
         cavity: cavity / swept,
         mass_drift: (sim.totals().mass - mass0).abs() / mass0,
         steps,
+        max_energy_imbalance,
+        initial_energy,
         state,
     }
 }
@@ -443,7 +459,7 @@ const DRAG: Options = Options {
 };
 
 /// Straight into the water at dx = 6 mm (radius/dx 1.9), to 12 cm: the fitted C_d is the
-/// disc cavitator's 0.82 within 10% (measured 0.806).
+/// disc cavitator's 0.82 within 10% (measured 0.793).
 #[test]
 fn projectile_drag_is_the_disc_cavitators() {
     let dx = 0.006;
@@ -451,6 +467,47 @@ fn projectile_drag_is_the_disc_cavitators() {
     report(dx, &m);
     assert!((m.cd / CD_DISC - 1.0).abs() < 0.1, "C_d {}", m.cd);
     assert!(m.cavity > 1.0, "cavity {}", m.cavity);
+    assert!(m.mass_drift < 1e-12);
+}
+
+/// A steel cylinder at 600 m/s driven through 7.8 cm of water, locked to it (the seed's
+/// exchange, which drags the most), onto the tank's bottom, where it comes to rest: its
+/// kinetic energy goes into the water and into its own plastic work, and the ledger's
+/// energy imbalance (what the named sources do not explain) must never turn positive beyond
+/// 1e-3 of the initial energy. Measured: it never rises above its start (0), and ends near
+/// -3.3e3 J (dissipated) of 9.4e3 J, the nose at rest 2 mm above the bottom after 944 steps. When the body's internal force reached its vertices through the cells, it
+/// stored up to 2.6 times the kinetic energy it lost, and the imbalance reached +2.8e3 J.
+#[test]
+fn projectile_stopped_by_the_tank_bottom_creates_no_energy() {
+    let dx = 0.006;
+    let m = projectile_with(
+        dx,
+        0.2,
+        Options {
+            slip: false,
+            half: 0.09,
+            bottom: 0.08,
+            wall_below: true,
+            ..NO_PLATE
+        },
+    );
+    println!(
+        "verify: coupling projectile stopped by the tank bottom dx = {:.1} mm, locked: nose at {:.4} m, v/v0 {:.3}, largest energy imbalance {:.3e} J of {:.4e} J, {} steps, mass drift {:.1e}",
+        dx * 1e3,
+        m.depth,
+        m.v_end,
+        m.max_energy_imbalance,
+        m.initial_energy,
+        m.steps,
+        m.mass_drift
+    );
+    assert!(m.v_end < 0.05, "v/v0 {}", m.v_end);
+    assert!(
+        m.max_energy_imbalance < 1e-3 * m.initial_energy,
+        "energy created: {} J of {} J",
+        m.max_energy_imbalance,
+        m.initial_energy
+    );
     assert!(m.mass_drift < 1e-12);
 }
 
@@ -508,7 +565,8 @@ fn verify_projectile_drag_converges() {
 /// Exploration: `PROJECTILE_DX` (m), `PROJECTILE_DEPTH` (m), `PROJECTILE_PLATE` (0/1),
 /// `PROJECTILE_TRANSFER` (`shape`/`domains`), `PROJECTILE_SLIP` (0/1), `PROJECTILE_HALF`
 /// and `PROJECTILE_BOTTOM` (the tank's half width and depth, m), `PROJECTILE_FIT_FROM` (the
-/// depth the drag fit starts at, m); `PROJECTILE_TRACE` prints the step, its limit and the
+/// depth the drag fit starts at, m), `PROJECTILE_WALL` (0/1: the bottom a wall for the
+/// cylinder too); `PROJECTILE_TRACE` prints the step, its limit and the
 /// fastest cell of each fluid every 20 steps, and the local C_d per centimetre of path.
 #[test]
 #[ignore = "exploration, driven by environment variables"]
@@ -527,6 +585,7 @@ fn explore_projectile_into_water() {
         half: var("PROJECTILE_HALF", "0.06").parse().unwrap(),
         bottom: var("PROJECTILE_BOTTOM", "0.3").parse().unwrap(),
         fit_from: var("PROJECTILE_FIT_FROM", "0.023").parse().unwrap(),
+        wall_below: var("PROJECTILE_WALL", "0") == "1",
     };
     let m = projectile_with(dx, depth, opt);
     report(dx, &m);
