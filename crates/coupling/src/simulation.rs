@@ -90,6 +90,16 @@ pub struct Numerics {
     /// exchange ([`crate::solid_slip`]): they share only the normal velocity component with
     /// the solid. `false` is the seed's exchange, locked in every component.
     pub solid_slip: bool,
+    /// A solid's internal force acts on its own vertices, and the cells hand back only the
+    /// rest of their change (pressure force, gravity, exchange), as Uintah's MPMICE splits
+    /// it. `false` is the seed's: the whole cell change, the stress acceleration included,
+    /// goes back to the vertices by the mean of the cells around each. The seed's way
+    /// smooths the force while the points' rate of deformation is not smoothed, and the two
+    /// no longer pair: a steel cylinder driven through water onto a wall stores more energy
+    /// than it loses (the ledger shows it created). The vertex way pairs them (MPM's own
+    /// discrete work identity), but a body about a cell in radius (the finer wing tank's
+    /// projectile) becomes unstable with it in the water.
+    pub solid_force_at_vertices: bool,
 }
 
 /// How a solid's mass, volume and momentum reach the cells (METHOD step 1).
@@ -114,6 +124,7 @@ impl Default for Numerics {
             solid_to_cells: SolidToCells::ShapeFunctions,
             plate_walls: true,
             solid_slip: true,
+            solid_force_at_vertices: false,
         }
     }
 }
@@ -1021,35 +1032,38 @@ impl Simulation {
             let ns = self.solids.len();
             for (q, s) in self.solids.iter_mut().enumerate() {
                 let lm = &self.lagrangian[q];
-                // The body's internal force acts on its own vertices, as in MPM alone, and
-                // the cells hand back the rest of their change: pressure force, gravity,
-                // exchange (Uintah's MPMICE splits the same way). The work of the force on
-                // the vertex velocities is then the stress power the points store. Handed
-                // through the cells (vertex to cell by eighths, the change back by the mean
-                // of the cells around each vertex) the force was smoothed while the points'
-                // rate of deformation was not, and the two no longer paired: a steel
-                // cylinder driven into water against a wall stored 2.6 times the kinetic
-                // energy it lost (the finer wing tank's ledger: 1.2e4 J created).
-                sc.dv_cells.clear();
-                sc.dv_cells.extend(
-                    lm.velocity_change
-                        .iter()
-                        .zip(&lm.stress_acceleration)
-                        .map(|(d, a)| std::array::from_fn(|k| d[k] - dt * a[k])),
-                );
-                cell_change_to_vertices(&grid, &sc.dv_cells, Some(&lm.mass), &mut sc.dv)?;
-                let nearest = s.body.settings.mass_rule == mpm::VertexMassRule::NearestVertex;
-                for (d, v) in sc.dv.iter_mut().zip(&s.body.field.sums) {
-                    let m = if nearest && v.nearest_mass > 0.0 {
-                        v.nearest_mass
-                    } else {
-                        v.mass
-                    };
-                    if v.mass > 0.0 {
-                        for k in 0..3 {
-                            d[k] += dt * v.internal_force[k] / m;
+                if self.numerics.solid_force_at_vertices {
+                    // The body's internal force on its own vertices (the work it does on
+                    // them is the stress power the points store), the cells' change less
+                    // the stress acceleration they carried ([`Numerics`]).
+                    sc.dv_cells.clear();
+                    sc.dv_cells.extend(
+                        lm.velocity_change
+                            .iter()
+                            .zip(&lm.stress_acceleration)
+                            .map(|(d, a)| std::array::from_fn(|k| d[k] - dt * a[k])),
+                    );
+                    cell_change_to_vertices(&grid, &sc.dv_cells, Some(&lm.mass), &mut sc.dv)?;
+                    let nearest = s.body.settings.mass_rule == mpm::VertexMassRule::NearestVertex;
+                    for (d, v) in sc.dv.iter_mut().zip(&s.body.field.sums) {
+                        let m = if nearest && v.nearest_mass > 0.0 {
+                            v.nearest_mass
+                        } else {
+                            v.mass
+                        };
+                        if v.mass > 0.0 {
+                            for k in 0..3 {
+                                d[k] += dt * v.internal_force[k] / m;
+                            }
                         }
                     }
+                } else {
+                    cell_change_to_vertices(
+                        &grid,
+                        &lm.velocity_change,
+                        Some(&lm.mass),
+                        &mut sc.dv,
+                    )?;
                 }
                 s.body
                     .set_velocity_change(&sc.dv)
