@@ -375,3 +375,38 @@ fn several_materials_without_an_exchange_effect_default_to_infinite_exchange() {
         .unwrap();
     assert!(x.because.starts_with("default:"), "{}", x.because);
 }
+
+#[test]
+fn the_solid_force_option_reaches_the_plan_and_a_wrong_value_is_located() {
+    let base = root().join("fixtures/scenes/wing_tank_quarter.ron");
+    let text = std::fs::read_to_string(&base).unwrap();
+    let from = "numerics: (";
+    assert!(text.contains(from), "the fixture names its numerics");
+    let dir = std::env::temp_dir().join(format!("hydroram-solid-force-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let at_vertices = dir.join("at_vertices.ron");
+    std::fs::write(
+        &at_vertices,
+        text.replacen(from, "numerics: (solid_force: AtVertices, ", 1),
+    )
+    .unwrap();
+    let (code, out, err) = hydroram(&["check", at_vertices.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    assert!(
+        out.contains("solids' internal force on their own vertices"),
+        "{out}"
+    );
+    let wrong = dir.join("wrong.ron");
+    std::fs::write(
+        &wrong,
+        text.replacen(from, "numerics: (solid_force: Nowhere, ", 1),
+    )
+    .unwrap();
+    let (code, out, err) = hydroram(&["check", wrong.to_str().unwrap()]);
+    assert_ne!(code, 0, "{out}\n{err}");
+    assert!(
+        has_located_error(&err, wrong.to_str().unwrap()) && err.contains("Nowhere"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -464,6 +464,7 @@ pub fn assemble(s: &Scene) -> Result<(Simulation, AssemblyNotes), AssemblyError>
     let numerics = coupling::Numerics {
         solid_cfl: s.cfl,
         plate_cfl: s.cfl,
+        solid_force_at_vertices: s.numerics.solid_force == scene::SolidForce::AtVertices,
         ..coupling::Numerics::default()
     };
     let mut b = SimulationBuilder::new(grid, boundaries_of(s));

@@ -461,8 +461,14 @@ pub fn plan(s: &Scene) -> Plan {
             } else {
                 format!("FLIP fraction {}", sig(s.numerics.flip_blend))
             };
+            let force =
+                if !solids.is_empty() && s.numerics.solid_force == scene::SolidForce::AtVertices {
+                    "; solids' internal force on their own vertices"
+                } else {
+                    ""
+                };
             format!(
-                "{}; {blend}, {:?} shape functions",
+                "{}; {blend}, {:?} shape functions{force}",
                 bodies_label(&all_bodies),
                 s.numerics.mpm_shape
             )

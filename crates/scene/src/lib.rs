@@ -55,7 +55,8 @@
 //!   end_time: seconds > 0,
 //!   cfl: (0, 1]                                                        [0.5]
 //!   numerics: (pressure: Explicit | Implicit [Explicit], advection: FirstOrder | SecondOrder
-//!              [SecondOrder], mpm_shape: S1 | Gimp [S1], flip_blend: [0, 1] [1.0]),
+//!              [SecondOrder], mpm_shape: S1 | Gimp [S1], flip_blend: [0, 1] [1.0],
+//!              solid_force: ThroughCells | AtVertices [ThroughCells]),
 //! )
 //! Material: Fluid(eos)
 //!         | Solid(density, eos [linear in the response's bulk modulus], response, failure [none])
@@ -108,7 +109,9 @@ pub use material::{Eos, FailureModel, LayerPlacement, Material, MaterialClass, R
 pub use named_map::NamedMap;
 pub use probe::{Component, PlateSide, Probe, StrainComponent};
 pub use region::{Fill, Region, RegionShape};
-pub use run_control::{AdvectionOrder, Interval, MpmShape, Numerics, Output, PressureSolve};
+pub use run_control::{
+    AdvectionOrder, Interval, MpmShape, Numerics, Output, PressureSolve, SolidForce,
+};
 pub use scene::{DEFAULT_CFL, Scene};
 pub use units::{LengthUnit, Units};
 pub use validate::{DefaultUsed, MeshInspector, MeshUse};

@@ -372,6 +372,10 @@ impl<'a> Validator<'a> {
         self.default_used(&n.field("advection"), format!("{:?}", s.numerics.advection));
         self.default_used(&n.field("mpm_shape"), format!("{:?}", s.numerics.mpm_shape));
         self.default_used(&n.field("flip_blend"), s.numerics.flip_blend);
+        self.default_used(
+            &n.field("solid_force"),
+            format!("{:?}", s.numerics.solid_force),
+        );
         self.check(
             (0.0..=1.0).contains(&s.numerics.flip_blend),
             &n.field("flip_blend"),
