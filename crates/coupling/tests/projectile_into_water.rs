@@ -557,7 +557,7 @@ fn verify_projectile_into_water() {
 #[ignore = "full size: cargo xtask verify"]
 fn verify_projectile_drag_converges() {
     // No plate, free slip, the 18 cm tank, to 12 cm at radius/dx 1.9, 2.9 and 3.8.
-    // Measured: C_d 0.806, 0.808 and 1.107. At radius/dx 3.8 the local C_d is 0.72-0.85
+    // Measured: C_d 0.806, 0.808 and 1.103. At radius/dx 3.8 the local C_d is 0.72-0.85
     // up to 7.4 cm of path and then rises to 1.47 by 12 cm, and the mass drifts by 2.4e-12
     // (1e-13 to 3e-13 on the coarser grids): not yet understood (the README states it).
     // Asserted: within 10% of the disc's 0.82 at radius/dx 1.9 and 2.9, those two within
