@@ -167,9 +167,11 @@ impl SlabPartition {
                         lo = [f64::INFINITY; 3];
                         hi = [f64::NEG_INFINITY; 3];
                     }
+                    // (a comparison each, one instruction: a NaN coordinate is skipped as
+                    // `f64::min` would skip it, without its NaN handling)
                     for d in 0..3 {
-                        lo[d] = lo[d].min(r[d]);
-                        hi[d] = hi[d].max(r[d]);
+                        lo[d] = if r[d] < lo[d] { r[d] } else { lo[d] };
+                        hi[d] = if r[d] > hi[d] { r[d] } else { hi[d] };
                     }
                 }
                 close(run, &lo, &hi);

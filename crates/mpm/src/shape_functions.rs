@@ -285,6 +285,8 @@ pub struct Lattice {
     pub lower: Vec3,
     /// Spacing.
     pub h: Vec3,
+    /// Cells per axis as numbers (the reduced coordinate's upper bound).
+    pub extent: Vec3,
 }
 
 impl Lattice {
@@ -297,6 +299,7 @@ impl Lattice {
             inv_h: [1.0 / h[0], 1.0 / h[1], 1.0 / h[2]],
             lower: grid.lower(),
             h,
+            extent: grid.cells().map(|c| c as f64),
         }
     }
 
@@ -386,14 +389,20 @@ impl VertexMap {
 #[inline(always)]
 pub fn linear_frame(lat: &Lattice, x: Vec3) -> Option<([usize; 3], Vec3)> {
     let r = lat.reduced(x);
+    // one test for the three axes (no early exit per axis)
+    let inside = (r[0] >= 0.0)
+        & (r[0] <= lat.extent[0])
+        & (r[1] >= 0.0)
+        & (r[1] <= lat.extent[1])
+        & (r[2] >= 0.0)
+        & (r[2] <= lat.extent[2]);
+    if !inside {
+        return None;
+    }
     let mut c = [0usize; 3];
     let mut t = [0.0; 3];
     for a in 0..3 {
-        let n = lat.cells[a] as u32;
-        if !(r[a] >= 0.0 && r[a] <= f64::from(n)) {
-            return None;
-        }
-        let i = (r[a] as u32).min(n - 1);
+        let i = (r[a] as u32).min(lat.cells[a] as u32 - 1);
         c[a] = i as usize;
         t[a] = r[a] - f64::from(i);
     }

@@ -425,6 +425,7 @@ where
     G: Fn(&[Vec3], &mut GatherBatch) -> usize + Sync,
 {
     let alpha = settings.flip_fraction;
+    let beta = 1.0 - alpha;
     let rotation = settings.rotation;
     (
         pts.position.par_chunks_mut(CHUNK),
@@ -452,20 +453,26 @@ where
                     while g0 < xs.len() {
                         let g1 = (g0 + BATCH).min(xs.len());
                         let inside = stencil(&xs[g0..g1], &mut out);
-                        for q in 0..inside {
-                            let p = g0 + q;
-                            let u = us[p];
-                            for a in 0..3 {
-                                let vpic = out.pic[a][q];
-                                us[p][a] = alpha * (u[a] + out.change[a][q]) + (1.0 - alpha) * vpic;
-                                xs[p][a] += dt * vpic;
-                            }
-                            if !(us[p][0].is_finite()
-                                && us[p][1].is_finite()
-                                && us[p][2].is_finite())
-                            {
-                                return Some((c * CHUNK + p, PointFault::NonFinite));
-                            }
+                        // the new velocities and positions formed in registers (no store
+                        // read back), their finiteness gathered over the batch
+                        let mut finite = [true; BATCH];
+                        for (q, ((u, x), ok)) in us[g0..g0 + inside]
+                            .iter_mut()
+                            .zip(&mut xs[g0..g0 + inside])
+                            .zip(&mut finite)
+                            .enumerate()
+                        {
+                            let un: Vec3 = std::array::from_fn(|a| {
+                                alpha * (u[a] + out.change[a][q]) + beta * out.pic[a][q]
+                            });
+                            *x = std::array::from_fn(|a| x[a] + dt * out.pic[a][q]);
+                            *ok = (un[0].abs() < f64::INFINITY)
+                                & (un[1].abs() < f64::INFINITY)
+                                & (un[2].abs() < f64::INFINITY);
+                            *u = un;
+                        }
+                        if let Some(q) = finite[..inside].iter().position(|ok| !ok) {
+                            return Some((c * CHUNK + g0 + q, PointFault::NonFinite));
                         }
                         if inside < g1 - g0 {
                             return Some((c * CHUNK + g0 + inside, PointFault::Outside));
@@ -1214,13 +1221,26 @@ impl<M: StressUpdate> SolidBody<M> {
                             &mut weighted,
                             &mut gradient,
                         );
-                        for l in 0..q1 - q0 {
-                            let q = q0 + l;
+                        if q1 - q0 == GROUP {
+                            // a full group: its lanes stored whole
+                            let lanes = q0..q0 + GROUP;
                             for a in 0..3 {
-                                out.pic[a][q] = weighted[a][l];
-                                out.change[a][q] = weighted[3 + a][l];
+                                out.pic[a][lanes.clone()].copy_from_slice(&weighted[a]);
+                                out.change[a][lanes.clone()].copy_from_slice(&weighted[3 + a]);
                                 for d in 0..3 {
-                                    out.gradient[a][d][q] = gradient[a][d][l];
+                                    out.gradient[a][d][lanes.clone()]
+                                        .copy_from_slice(&gradient[a][d]);
+                                }
+                            }
+                        } else {
+                            for l in 0..q1 - q0 {
+                                let q = q0 + l;
+                                for a in 0..3 {
+                                    out.pic[a][q] = weighted[a][l];
+                                    out.change[a][q] = weighted[3 + a][l];
+                                    for d in 0..3 {
+                                        out.gradient[a][d][q] = gradient[a][d][l];
+                                    }
                                 }
                             }
                         }
