@@ -409,6 +409,40 @@ pub fn linear_frame(lat: &Lattice, x: Vec3) -> Option<([usize; 3], Vec3)> {
     Some((c, t))
 }
 
+/// [`linear_frame`] with the cell's lowest vertex as its index through `map`: the same cell
+/// and offset bit for bit, formed with the cell per axis as the number `floor(r)` clamped to
+/// the grid's cells (an exact integer: the cell [`linear_frame`] finds by conversion, and
+/// the same `t`), and the index `i sx + j sy + k sz` as an exact sum of such numbers
+/// converted once, then offset as [`VertexMap::index`] does. Fewer instructions than three
+/// conversions to integers and back where the processor rounds down in one instruction
+/// (SSE4.1 and later: the kernels compiled by [`crate::instruction_set`]; elsewhere
+/// `floor` is a library call and [`linear_frame`] is the faster).
+#[inline(always)]
+pub fn linear_frame_mapped(lat: &Lattice, map: &VertexMap, x: Vec3) -> Option<(usize, Vec3)> {
+    let r = lat.reduced(x);
+    let inside = (r[0] >= 0.0)
+        & (r[0] <= lat.extent[0])
+        & (r[1] >= 0.0)
+        & (r[1] <= lat.extent[1])
+        & (r[2] >= 0.0)
+        & (r[2] <= lat.extent[2]);
+    if !inside {
+        return None;
+    }
+    let cell: Vec3 = std::array::from_fn(|a| {
+        // (a reduced coordinate of -0 has the cell +0, as the conversion gives it)
+        let f = r[a].floor();
+        let f = if f > 0.0 { f } else { 0.0 };
+        let last = lat.extent[a] - 1.0;
+        if f < last { f } else { last }
+    });
+    let t = std::array::from_fn(|a| r[a] - cell[a]);
+    let within = cell[0] * map.stride[0] as f64
+        + cell[1] * map.stride[1] as f64
+        + cell[2] * map.stride[2] as f64;
+    Some(((map.offset + within as usize as isize) as usize, t))
+}
+
 /// The S1 weights and gradients of the two vertices `(i, j, k)`, `(i + 1, j, k)` of each of
 /// the four vertex rows `(j + b, k + c)` of a point's cell (row `b + 2 c`), as pairs over
 /// `i`: `w`, and the three gradient components `g`. The same numbers as
@@ -677,6 +711,50 @@ mod tests {
 
     fn grid() -> Grid {
         Grid::new([0.0, -1.0, 0.5], [2.0, 1.0, 1.5], [4, 5, 1]).unwrap()
+    }
+
+    #[test]
+    fn the_mapped_linear_frame_is_the_linear_frame_bit_for_bit() {
+        let g = Grid::new([0.0, -1.0, 0.5], [2.0, 1.0, 1.5], [4, 5, 3]).unwrap();
+        let lat = Lattice::new(&g);
+        let maps = [
+            VertexMap::global(&lat),
+            VertexMap {
+                offset: -37,
+                stride: [1, 6, 42],
+            },
+        ];
+        // vertex planes, the faces (and -0 on the lower x face), just inside and outside,
+        // and points all over the grid
+        let mut xs: Vec<Vec3> = vec![
+            [0.0, -1.0, 0.5],
+            [-0.0, -1.0, 0.5],
+            [2.0, 1.0, 1.5],
+            [0.5, 0.2, 5.0 / 6.0],
+            [2.0 + 1e-15, 0.0, 1.0],
+            [-1e-300, 0.0, 1.0],
+            [1.0, -1.0 - 1e-16, 1.0],
+            [f64::NAN, 0.0, 1.0],
+        ];
+        xs.extend((0..2000).map(|p| {
+            let t = p as f64 * 0.618_033_988_7;
+            [
+                2.2 * t.fract() - 0.1,
+                2.2 * (t * 1.7).fract() - 1.1,
+                0.5 + 1.1 * (t * 2.3).fract() - 0.05,
+            ]
+        }));
+        for map in &maps {
+            for x in &xs {
+                let old = linear_frame(&lat, *x).map(|(c, t)| (map.index(c[0], c[1], c[2]), t));
+                let new = linear_frame_mapped(&lat, map, *x);
+                assert_eq!(
+                    old.map(|(i, t)| (i, t.map(f64::to_bits))),
+                    new.map(|(i, t)| (i, t.map(f64::to_bits))),
+                    "{x:?}"
+                );
+            }
+        }
     }
 
     #[test]

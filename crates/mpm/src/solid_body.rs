@@ -20,8 +20,8 @@ use crate::material_response::StressUpdate;
 use crate::parallel_deposit::{Accumulator, PairRecord, SlabPartition};
 use crate::shape_functions::{
     GROUP, Lanes, Lattice, ShapeFunction, VertexMap, VertexMassRule, for_each_gimp_mirrored,
-    for_each_linear_mapped, interpolate_linear_lanes, linear_frame, linear_row_lanes, linear_rows,
-    reflect,
+    for_each_linear_mapped, interpolate_linear_lanes, linear_frame, linear_frame_mapped,
+    linear_row_lanes, linear_rows, reflect,
 };
 use crate::solid_points::SolidPoints;
 use crate::tensor3::{Mat3, Sym3, Vec3, dot, sym_mul_vec};
@@ -1179,11 +1179,11 @@ impl<M: StressUpdate> SolidBody<M> {
                     let mut t = [[0.0; BATCH]; 3];
                     let mut inside = xs.len();
                     for (q, x) in xs.iter().enumerate() {
-                        let Some((c, tq)) = linear_frame(&lat, *x) else {
+                        let Some((b, tq)) = linear_frame_mapped(&lat, &gmap, *x) else {
                             inside = q;
                             break;
                         };
-                        base[q] = lat.vertex(c[0], c[1], c[2]);
+                        base[q] = b;
                         for a in 0..3 {
                             t[a][q] = tq[a];
                         }
