@@ -415,8 +415,8 @@ pub fn linear_frame(lat: &Lattice, x: Vec3) -> Option<([usize; 3], Vec3)> {
 /// the same `t`), and the index `i sx + j sy + k sz` as an exact sum of such numbers
 /// converted once, then offset as [`VertexMap::index`] does. Fewer instructions than three
 /// conversions to integers and back where the processor rounds down in one instruction
-/// (SSE4.1 and later: the kernels compiled by [`crate::instruction_set`]; elsewhere
-/// `floor` is a library call and [`linear_frame`] is the faster).
+/// (SSE4.1 and later, as in the point kernels compiled for the widest vector instructions;
+/// for the baseline x86-64 `floor` is a library call and [`linear_frame`] is the faster).
 #[inline(always)]
 pub fn linear_frame_mapped(lat: &Lattice, map: &VertexMap, x: Vec3) -> Option<(usize, Vec3)> {
     let r = lat.reduced(x);
