@@ -136,9 +136,11 @@ impl SlabPartition {
             .zip(positions.par_chunks(BIN_BLOCK))
             .map(|(ss, xs)| {
                 let mut reach = vec![[[u32::MAX, 0]; 3]; self.n_slabs];
-                // the range of the reduced coordinates of the current run of points of one
-                // slab, in registers (the cell, floor clamped to the grid, is monotone in
-                // it: the cell range is that of the coordinate range)
+                // the range of the coordinates of the current run of points of one slab, in
+                // registers (the reduced coordinate `(x - lower) / h`, rounded, and the cell,
+                // floor clamped to the grid, are monotone in the coordinate: the cell range
+                // is that of the coordinate range, the same numbers as from each point's own)
+                let reduced = |d: usize, x: f64| (x - lat.lower[d]) * lat.inv_h[d];
                 let cell = |d: usize, r: f64| {
                     if r > 0.0 {
                         (r as u32).min(cells[d] - 1)
@@ -152,14 +154,13 @@ impl SlabPartition {
                 let mut close = |run: usize, lo: &[f64; 3], hi: &[f64; 3]| {
                     if let Some(b) = reach.get_mut(run) {
                         for d in 0..3 {
-                            b[d][0] = b[d][0].min(cell(d, lo[d]));
-                            b[d][1] = b[d][1].max(cell(d, hi[d]));
+                            b[d][0] = b[d][0].min(cell(d, reduced(d, lo[d])));
+                            b[d][1] = b[d][1].max(cell(d, reduced(d, hi[d])));
                         }
                     }
                 };
                 for (s, x) in ss.iter_mut().zip(xs) {
-                    let r: [f64; 3] = std::array::from_fn(|d| (x[d] - lat.lower[d]) * lat.inv_h[d]);
-                    let slab = (cell(a, r[a]) as usize / SLAB_WIDTH).min(last);
+                    let slab = (cell(a, reduced(a, x[a])) as usize / SLAB_WIDTH).min(last);
                     *s = slab as u32;
                     if slab != run {
                         close(run, &lo, &hi);
@@ -170,8 +171,8 @@ impl SlabPartition {
                     // (a comparison each, one instruction: a NaN coordinate is skipped as
                     // `f64::min` would skip it, without its NaN handling)
                     for d in 0..3 {
-                        lo[d] = if r[d] < lo[d] { r[d] } else { lo[d] };
-                        hi[d] = if r[d] > hi[d] { r[d] } else { hi[d] };
+                        lo[d] = if x[d] < lo[d] { x[d] } else { lo[d] };
+                        hi[d] = if x[d] > hi[d] { x[d] } else { hi[d] };
                     }
                 }
                 close(run, &lo, &hi);
