@@ -285,6 +285,8 @@ pub struct Lattice {
     pub lower: Vec3,
     /// Spacing.
     pub h: Vec3,
+    /// Cells per axis as numbers (the reduced coordinate's upper bound).
+    pub extent: Vec3,
 }
 
 impl Lattice {
@@ -297,6 +299,7 @@ impl Lattice {
             inv_h: [1.0 / h[0], 1.0 / h[1], 1.0 / h[2]],
             lower: grid.lower(),
             h,
+            extent: grid.cells().map(|c| c as f64),
         }
     }
 
@@ -386,18 +389,58 @@ impl VertexMap {
 #[inline(always)]
 pub fn linear_frame(lat: &Lattice, x: Vec3) -> Option<([usize; 3], Vec3)> {
     let r = lat.reduced(x);
+    // one test for the three axes (no early exit per axis)
+    let inside = (r[0] >= 0.0)
+        & (r[0] <= lat.extent[0])
+        & (r[1] >= 0.0)
+        & (r[1] <= lat.extent[1])
+        & (r[2] >= 0.0)
+        & (r[2] <= lat.extent[2]);
+    if !inside {
+        return None;
+    }
     let mut c = [0usize; 3];
     let mut t = [0.0; 3];
     for a in 0..3 {
-        let n = lat.cells[a] as u32;
-        if !(r[a] >= 0.0 && r[a] <= f64::from(n)) {
-            return None;
-        }
-        let i = (r[a] as u32).min(n - 1);
+        let i = (r[a] as u32).min(lat.cells[a] as u32 - 1);
         c[a] = i as usize;
         t[a] = r[a] - f64::from(i);
     }
     Some((c, t))
+}
+
+/// [`linear_frame`] with the cell's lowest vertex as its index through `map`: the same cell
+/// and offset bit for bit, formed with the cell per axis as the number `floor(r)` clamped to
+/// the grid's cells (an exact integer: the cell [`linear_frame`] finds by conversion, and
+/// the same `t`), and the index `i sx + j sy + k sz` as an exact sum of such numbers
+/// converted once, then offset as [`VertexMap::index`] does. Fewer instructions than three
+/// conversions to integers and back where the processor rounds down in one instruction
+/// (SSE4.1 and later, as in the point kernels compiled for the widest vector instructions;
+/// for the baseline x86-64 `floor` is a library call and [`linear_frame`] is the faster).
+#[inline(always)]
+pub fn linear_frame_mapped(lat: &Lattice, map: &VertexMap, x: Vec3) -> Option<(usize, Vec3)> {
+    let r = lat.reduced(x);
+    let inside = (r[0] >= 0.0)
+        & (r[0] <= lat.extent[0])
+        & (r[1] >= 0.0)
+        & (r[1] <= lat.extent[1])
+        & (r[2] >= 0.0)
+        & (r[2] <= lat.extent[2]);
+    if !inside {
+        return None;
+    }
+    let cell: Vec3 = std::array::from_fn(|a| {
+        // (a reduced coordinate of -0 has the cell +0, as the conversion gives it)
+        let f = r[a].floor();
+        let f = if f > 0.0 { f } else { 0.0 };
+        let last = lat.extent[a] - 1.0;
+        if f < last { f } else { last }
+    });
+    let t = std::array::from_fn(|a| r[a] - cell[a]);
+    let within = cell[0] * map.stride[0] as f64
+        + cell[1] * map.stride[1] as f64
+        + cell[2] * map.stride[2] as f64;
+    Some(((map.offset + within as usize as isize) as usize, t))
 }
 
 /// The S1 weights and gradients of the two vertices `(i, j, k)`, `(i + 1, j, k)` of each of
@@ -668,6 +711,50 @@ mod tests {
 
     fn grid() -> Grid {
         Grid::new([0.0, -1.0, 0.5], [2.0, 1.0, 1.5], [4, 5, 1]).unwrap()
+    }
+
+    #[test]
+    fn the_mapped_linear_frame_is_the_linear_frame_bit_for_bit() {
+        let g = Grid::new([0.0, -1.0, 0.5], [2.0, 1.0, 1.5], [4, 5, 3]).unwrap();
+        let lat = Lattice::new(&g);
+        let maps = [
+            VertexMap::global(&lat),
+            VertexMap {
+                offset: -37,
+                stride: [1, 6, 42],
+            },
+        ];
+        // vertex planes, the faces (and -0 on the lower x face), just inside and outside,
+        // and points all over the grid
+        let mut xs: Vec<Vec3> = vec![
+            [0.0, -1.0, 0.5],
+            [-0.0, -1.0, 0.5],
+            [2.0, 1.0, 1.5],
+            [0.5, 0.2, 5.0 / 6.0],
+            [2.0 + 1e-15, 0.0, 1.0],
+            [-1e-300, 0.0, 1.0],
+            [1.0, -1.0 - 1e-16, 1.0],
+            [f64::NAN, 0.0, 1.0],
+        ];
+        xs.extend((0..2000).map(|p| {
+            let t = p as f64 * 0.618_033_988_7;
+            [
+                2.2 * t.fract() - 0.1,
+                2.2 * (t * 1.7).fract() - 1.1,
+                0.5 + 1.1 * (t * 2.3).fract() - 0.05,
+            ]
+        }));
+        for map in &maps {
+            for x in &xs {
+                let old = linear_frame(&lat, *x).map(|(c, t)| (map.index(c[0], c[1], c[2]), t));
+                let new = linear_frame_mapped(&lat, map, *x);
+                assert_eq!(
+                    old.map(|(i, t)| (i, t.map(f64::to_bits))),
+                    new.map(|(i, t)| (i, t.map(f64::to_bits))),
+                    "{x:?}"
+                );
+            }
+        }
     }
 
     #[test]
