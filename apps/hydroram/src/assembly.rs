@@ -314,8 +314,7 @@ pub fn unsupported(s: &Scene) -> Vec<Unsupported> {
 /// fluids.
 ///
 /// `solid_fraction`: per cell, the volume fraction the solids take (empty without solids); the
-/// fluids fill the rest in their region proportions (at least 1e-8 of the cell, so that every
-/// cell keeps a trace of fluid).
+/// fluids fill the rest in their region proportions (none where the solids fill the cell).
 pub fn ice_of(
     s: &Scene,
     grid: &Grid,

@@ -16,12 +16,6 @@
 //!    material, [`crate::cells_to_points`]) and to the points (FLIP), positions moved;
 //! 6. the stress update at the points (the body's USL update with the Dienes rotation).
 //!
-//! Known limitation: with a finite exchange coefficient, a trace of fluid inside a solid (the
-//! fluid left in the body's cells) is not held to the body, and the face-volume correction of
-//! the advection (exact when the solid's Eulerian face velocity equals its points' motion)
-//! then puts round-off differences on the trace's tiny volume: a block and air translating
-//! together at K = 1e7 go unstable within about 20 steps. The infinite exchange is unaffected.
-//!
 //! The pressure in `sigma + p I` is the cell pressure at the end of the previous step (the
 //! seed's explicit form; Uintah interpolates the current step's pressure because its tasks
 //! interleave the two solvers, which the ice crate's single step call does not allow).
