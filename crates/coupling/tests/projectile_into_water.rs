@@ -85,7 +85,7 @@ const THROUGH_PLATE: Options = Options {
     bottom: 0.3,
     fit_from: 0.023,
     wall_below: false,
-    force_at_vertices: true,
+    force_at_vertices: false,
 };
 
 const NO_PLATE: Options = Options {
@@ -195,63 +195,14 @@ fn projectile_with(dx: f64, depth_end: f64, opt: Options) -> Measured {
     b.lower[0] = BoundaryKind::Symmetry;
     b.lower[1] = BoundaryKind::Symmetry;
     let water = ("water", water);
-    let ice = if std::env::var("PROJECTILE_THERMAL_MIX").is_ok() {
-        // exploration: thermal air (energy equation on), the water holding 1% air (the
-        // wing tank's fill)
-        let gas = constitutive::IdealGas::air();
-        let rho_air = P_ATM / (gas.gas_constant() * 293.15);
-        let mut ice = ice::IceSolver::new(
-            &grid,
-            b,
-            vec![
-                ice::FluidMaterial::new(water.0, water.1),
-                ice::FluidMaterial::new("air", Eos::IdealGas(gas)),
-            ],
-            ice::IceConfig {
-                thermal: true,
-                exchange: ice::MomentumExchange::Infinite,
-                cavitation: Some(ice::Cavitation { pressure: 0.0 }),
-                ..ice::IceConfig::default()
-            },
-        )
-        .unwrap();
-        let mut c = 0usize;
-        ice.initialize(|x| {
-            let free = (1.0 - f_solid[c] - f_plate[c]).max(0.0);
-            c += 1;
-            let (fw, fa) = if x[2] < 0.0 {
-                (0.99 * free, 0.01 * free)
-            } else {
-                (1e-9 * free, free)
-            };
-            ice::CellInit {
-                pressure: P_ATM,
-                materials: vec![
-                    ice::MaterialInit {
-                        volume_fraction: fw,
-                        density: 0.0,
-                        velocity: [0.0; 3],
-                    },
-                    ice::MaterialInit {
-                        volume_fraction: fa,
-                        density: rho_air,
-                        velocity: [0.0; 3],
-                    },
-                ],
-            }
-        })
-        .unwrap();
-        ice
-    } else {
-        two_fluids(&grid, b, water, ("air", air()), Some(0.0), |x, k| {
-            TwoFluidCell {
-                pressure: P_ATM,
-                first: x[2] < 0.0,
-                free: (1.0 - f_solid[k] - f_plate[k]).max(1e-6),
-                velocity: [0.0; 3],
-            }
-        })
-    };
+    let ice = two_fluids(&grid, b, water, ("air", air()), Some(0.0), |x, k| {
+        TwoFluidCell {
+            pressure: P_ATM,
+            first: x[2] < 0.0,
+            free: (1.0 - f_solid[k] - f_plate[k]).max(1e-6),
+            velocity: [0.0; 3],
+        }
+    });
     let mut builder = SimulationBuilder::new(grid, b).ice(ice).solid(
         solid.name,
         solid.body,
@@ -526,12 +477,12 @@ fn projectile_drag_is_the_disc_cavitators() {
 /// A steel cylinder at 600 m/s driven through 7.8 cm of water, locked to it (the seed's
 /// exchange, which drags the most), onto the tank's bottom, where it comes to rest: its
 /// kinetic energy goes into the water and into its own plastic work. With the body's
-/// internal force on its own vertices ([`Numerics::solid_force_at_vertices`], the default)
-/// the ledger's energy imbalance (what the named sources do not explain) never rises above
-/// its start (0) and ends near -3.3e3 J (dissipated) of 9.4e3 J: asserted below 1e-3 of the
-/// initial energy. With the seed's transfer (the force through the cells) the body stores
-/// more than the kinetic energy it loses and the imbalance rises to +8.1e3 J: reported, not
-/// asserted (the seed's way, kept as an option).
+/// internal force on its own vertices ([`Numerics::solid_force_at_vertices`]) the ledger's
+/// energy imbalance (what the named sources do not explain) never rises above its start (0)
+/// and ends near -3.3e3 J (dissipated) of 9.4e3 J: asserted below 1e-3 of the initial
+/// energy. With the seed's transfer (the force through the cells, the default) the body
+/// stores more than the kinetic energy it loses and the imbalance rises to +8.1e3 J:
+/// reported, not asserted (a known gap, README).
 #[test]
 fn projectile_stopped_by_the_tank_bottom_creates_no_energy_with_the_force_at_vertices() {
     let dx = 0.006;
@@ -651,7 +602,7 @@ fn explore_projectile_into_water() {
         bottom: var("PROJECTILE_BOTTOM", "0.3").parse().unwrap(),
         fit_from: var("PROJECTILE_FIT_FROM", "0.023").parse().unwrap(),
         wall_below: var("PROJECTILE_WALL", "0") == "1",
-        force_at_vertices: var("PROJECTILE_FORCE_AT_VERTICES", "1") == "1",
+        force_at_vertices: var("PROJECTILE_FORCE_AT_VERTICES", "0") == "1",
     };
     let m = projectile_with(dx, depth, opt);
     report(dx, &m);
