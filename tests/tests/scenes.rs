@@ -384,24 +384,21 @@ fn the_solid_force_option_reaches_the_plan_and_a_wrong_value_is_located() {
     assert!(text.contains(from), "the fixture names its numerics");
     let dir = std::env::temp_dir().join(format!("hydroram-solid-force-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let at_vertices = dir.join("at_vertices.ron");
-    std::fs::write(
-        &at_vertices,
-        text.replacen(from, "numerics: (solid_force: AtVertices, ", 1),
-    )
-    .unwrap();
+    // the fixture with `solid_force: value` first in its numerics, as `dir/file`
+    let variant = |file: &str, value: &str| {
+        let path = dir.join(file);
+        let numerics = format!("numerics: (solid_force: {value}, ");
+        std::fs::write(&path, text.replacen(from, &numerics, 1)).unwrap();
+        path
+    };
+    let at_vertices = variant("at_vertices.ron", "AtVertices");
     let (code, out, err) = hydroram(&["check", at_vertices.to_str().unwrap()]);
     assert_eq!(code, 0, "{out}\n{err}");
     assert!(
         out.contains("solids' internal force on their own vertices"),
         "{out}"
     );
-    let wrong = dir.join("wrong.ron");
-    std::fs::write(
-        &wrong,
-        text.replacen(from, "numerics: (solid_force: Nowhere, ", 1),
-    )
-    .unwrap();
+    let wrong = variant("wrong.ron", "Nowhere");
     let (code, out, err) = hydroram(&["check", wrong.to_str().unwrap()]);
     assert_ne!(code, 0, "{out}\n{err}");
     assert!(

@@ -1038,13 +1038,9 @@ impl Simulation {
                             .map(|(d, a)| std::array::from_fn(|k| d[k] - dt * a[k])),
                     );
                     cell_change_to_vertices(&grid, &sc.dv_cells, Some(&lm.mass), &mut sc.dv)?;
-                    let nearest = s.body.settings.mass_rule == mpm::VertexMassRule::NearestVertex;
+                    let rule = s.body.settings.mass_rule;
                     for (d, v) in sc.dv.iter_mut().zip(&s.body.field.sums) {
-                        let m = if nearest && v.nearest_mass > 0.0 {
-                            v.nearest_mass
-                        } else {
-                            v.mass
-                        };
+                        let m = v.force_mass(rule);
                         if v.mass > 0.0 {
                             for k in 0..3 {
                                 d[k] += dt * v.internal_force[k] / m;

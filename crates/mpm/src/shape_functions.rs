@@ -303,6 +303,18 @@ impl Lattice {
         }
     }
 
+    /// Whether reduced coordinates `r` lie in the grid (faces included): one test for the
+    /// three axes, without an early exit per axis.
+    #[inline(always)]
+    pub fn holds_reduced(&self, r: Vec3) -> bool {
+        (r[0] >= 0.0)
+            & (r[0] <= self.extent[0])
+            & (r[1] >= 0.0)
+            & (r[1] <= self.extent[1])
+            & (r[2] >= 0.0)
+            & (r[2] <= self.extent[2])
+    }
+
     /// Reduced coordinates.
     #[inline]
     pub fn reduced(&self, x: Vec3) -> Vec3 {
@@ -389,14 +401,7 @@ impl VertexMap {
 #[inline(always)]
 pub fn linear_frame(lat: &Lattice, x: Vec3) -> Option<([usize; 3], Vec3)> {
     let r = lat.reduced(x);
-    // one test for the three axes (no early exit per axis)
-    let inside = (r[0] >= 0.0)
-        & (r[0] <= lat.extent[0])
-        & (r[1] >= 0.0)
-        & (r[1] <= lat.extent[1])
-        & (r[2] >= 0.0)
-        & (r[2] <= lat.extent[2]);
-    if !inside {
+    if !lat.holds_reduced(r) {
         return None;
     }
     let mut c = [0usize; 3];
@@ -420,13 +425,7 @@ pub fn linear_frame(lat: &Lattice, x: Vec3) -> Option<([usize; 3], Vec3)> {
 #[inline(always)]
 pub fn linear_frame_mapped(lat: &Lattice, map: &VertexMap, x: Vec3) -> Option<(usize, Vec3)> {
     let r = lat.reduced(x);
-    let inside = (r[0] >= 0.0)
-        & (r[0] <= lat.extent[0])
-        & (r[1] >= 0.0)
-        & (r[1] <= lat.extent[1])
-        & (r[2] >= 0.0)
-        & (r[2] <= lat.extent[2]);
-    if !inside {
+    if !lat.holds_reduced(r) {
         return None;
     }
     let cell: Vec3 = std::array::from_fn(|a| {

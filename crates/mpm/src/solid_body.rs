@@ -1003,18 +1003,14 @@ impl<M: StressUpdate> SolidBody<M> {
     /// Standalone vertex update: `u^L = u + dt ((f_int + f_ext) / m + g)` where the vertex
     /// has mass, then the boundary conditions.
     pub fn advance_vertices(&mut self, dt: f64, gravity: Vec3) {
-        let nearest = self.settings.mass_rule == VertexMassRule::NearestVertex;
+        let rule = self.settings.mass_rule;
         let f = &mut self.field;
         f.velocity_new
             .par_iter_mut()
             .zip(f.sums.par_iter())
             .zip(f.velocity.par_iter().zip(f.external_force.par_iter()))
             .for_each(|((vn, s), (v, fe))| {
-                let m = if nearest && s.nearest_mass > 0.0 {
-                    s.nearest_mass
-                } else {
-                    s.mass
-                };
+                let m = s.force_mass(rule);
                 if s.mass > 0.0 {
                     for a in 0..3 {
                         vn[a] = v[a] + dt * ((s.internal_force[a] + fe[a]) / m + gravity[a]);

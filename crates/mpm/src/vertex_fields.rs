@@ -2,6 +2,7 @@
 //! bodies keep their own vertex velocity fields so that an exchange can act between them).
 
 use crate::parallel_deposit::Accumulator;
+use crate::shape_functions::VertexMassRule;
 use crate::tensor3::Vec3;
 
 /// What a body's points deposit at one vertex (METHOD step 1 and 3).
@@ -17,6 +18,19 @@ pub struct VertexSums {
     pub momentum: Vec3,
     /// `-sum V_p (sigma_p + p_p I) . grad S_pv`.
     pub internal_force: Vec3,
+}
+
+impl VertexSums {
+    /// The mass the vertex's internal force is divided by under `rule`: the nearest-vertex
+    /// (S0) mass where the rule asks for it and the vertex has one, else the S1 mass.
+    #[inline]
+    pub fn force_mass(&self, rule: VertexMassRule) -> f64 {
+        if rule == VertexMassRule::NearestVertex && self.nearest_mass > 0.0 {
+            self.nearest_mass
+        } else {
+            self.mass
+        }
+    }
 }
 
 impl Accumulator for VertexSums {
