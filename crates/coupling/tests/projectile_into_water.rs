@@ -530,10 +530,12 @@ fn projectile_stopped_by_the_tank_bottom_creates_no_energy_with_the_force_at_ver
 #[test]
 #[ignore = "full size: cargo xtask verify"]
 fn verify_projectile_into_water() {
-    // Through the plate at dx = 4 mm (radius/dx 2.9) to 12 cm in the 18 cm tank. Measured:
-    // C_d 1.12 over 4-12 cm (1.08 at dx = 6 mm): the plate's failed points, pushed ahead
-    // of the nose and locked to the water, add to the disc's drag; the local C_d falls to
-    // 0.83-0.87 over the last 2 cm. Asserted: below 1.5 x 0.82.
+    // Through the plate at dx = 4 mm (radius/dx 2.9) to 12 cm in the 18 cm tank: the plate's
+    // failed points, pushed ahead of the nose and locked to the water, add to the disc's
+    // drag. Asserted: below 1.5 x 0.82. Measured 1.12 over 4-12 cm (1.08 at dx = 6 mm) with
+    // the slip rule alone; since cells a body fills to 9/10 stay locked (which keeps water
+    // pockets inside a cylinder 3.8 cells in radius from running at km/s) it is 1.44 (1.29
+    // at dx = 6 mm), and this verification FAILS: a known gap (README).
     let dx = 0.004;
     let m = projectile_with(
         dx,
