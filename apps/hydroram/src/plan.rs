@@ -461,12 +461,13 @@ pub fn plan(s: &Scene) -> Plan {
             } else {
                 format!("FLIP fraction {}", sig(s.numerics.flip_blend))
             };
-            let force =
-                if !solids.is_empty() && s.numerics.solid_force == scene::SolidForce::AtVertices {
-                    "; solids' internal force on their own vertices"
-                } else {
-                    ""
-                };
+            let force = if solids.is_empty() || !has_fluid {
+                ""
+            } else if s.numerics.solid_force == scene::SolidForce::AtVertices {
+                "; solids' internal force on their own vertices"
+            } else {
+                "; solids' internal force through the cells (the seed's)"
+            };
             format!(
                 "{}; {blend}, {:?} shape functions{force}",
                 bodies_label(&all_bodies),

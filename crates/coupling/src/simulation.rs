@@ -86,13 +86,14 @@ pub struct Numerics {
     pub solid_slip: bool,
     /// A solid's internal force acts on its own vertices, and the cells hand back only the
     /// rest of their change (pressure force, gravity, exchange), as Uintah's MPMICE splits
-    /// it. `false` is the seed's: the whole cell change, the stress acceleration included,
-    /// goes back to the vertices by the mean of the cells around each. The seed's way
-    /// smooths the force while the points' rate of deformation is not smoothed, and the two
-    /// no longer pair: a steel cylinder driven through water onto a wall stores more energy
-    /// than it loses (the ledger shows it created). The vertex way pairs them (MPM's own
-    /// discrete work identity), but a body about a cell in radius (the finer wing tank's
-    /// projectile) becomes unstable with it in the water.
+    /// it (the default). `false` is the seed's: the whole cell change, the stress
+    /// acceleration included, goes back to the vertices by the mean of the cells around
+    /// each. The seed's way smooths the force while the points' rate of deformation is not
+    /// smoothed, and the two no longer pair: a steel cylinder driven through water onto a
+    /// wall stores more energy than it loses (the ledger shows up to 8.1e3 J created of
+    /// 9.4e3 J). The vertex way pairs them (MPM's own discrete work identity); the finer
+    /// wing-tank preset's projectile (one cell in radius) still becomes unstable with it at
+    /// 0.3 ms, for a reason not yet found, and that preset keeps the seed's way.
     pub solid_force_at_vertices: bool,
 }
 
@@ -118,7 +119,7 @@ impl Default for Numerics {
             solid_to_cells: SolidToCells::ShapeFunctions,
             plate_walls: true,
             solid_slip: true,
-            solid_force_at_vertices: false,
+            solid_force_at_vertices: true,
         }
     }
 }

@@ -85,7 +85,7 @@ const THROUGH_PLATE: Options = Options {
     bottom: 0.3,
     fit_from: 0.023,
     wall_below: false,
-    force_at_vertices: false,
+    force_at_vertices: true,
 };
 
 const NO_PLATE: Options = Options {
@@ -195,14 +195,63 @@ fn projectile_with(dx: f64, depth_end: f64, opt: Options) -> Measured {
     b.lower[0] = BoundaryKind::Symmetry;
     b.lower[1] = BoundaryKind::Symmetry;
     let water = ("water", water);
-    let ice = two_fluids(&grid, b, water, ("air", air()), Some(0.0), |x, k| {
-        TwoFluidCell {
-            pressure: P_ATM,
-            first: x[2] < 0.0,
-            free: (1.0 - f_solid[k] - f_plate[k]).max(1e-6),
-            velocity: [0.0; 3],
-        }
-    });
+    let ice = if std::env::var("PROJECTILE_THERMAL_MIX").is_ok() {
+        // exploration: thermal air (energy equation on), the water holding 1% air (the
+        // wing tank's fill)
+        let gas = constitutive::IdealGas::air();
+        let rho_air = P_ATM / (gas.gas_constant() * 293.15);
+        let mut ice = ice::IceSolver::new(
+            &grid,
+            b,
+            vec![
+                ice::FluidMaterial::new(water.0, water.1),
+                ice::FluidMaterial::new("air", Eos::IdealGas(gas)),
+            ],
+            ice::IceConfig {
+                thermal: true,
+                exchange: ice::MomentumExchange::Infinite,
+                cavitation: Some(ice::Cavitation { pressure: 0.0 }),
+                ..ice::IceConfig::default()
+            },
+        )
+        .unwrap();
+        let mut c = 0usize;
+        ice.initialize(|x| {
+            let free = (1.0 - f_solid[c] - f_plate[c]).max(0.0);
+            c += 1;
+            let (fw, fa) = if x[2] < 0.0 {
+                (0.99 * free, 0.01 * free)
+            } else {
+                (1e-9 * free, free)
+            };
+            ice::CellInit {
+                pressure: P_ATM,
+                materials: vec![
+                    ice::MaterialInit {
+                        volume_fraction: fw,
+                        density: 0.0,
+                        velocity: [0.0; 3],
+                    },
+                    ice::MaterialInit {
+                        volume_fraction: fa,
+                        density: rho_air,
+                        velocity: [0.0; 3],
+                    },
+                ],
+            }
+        })
+        .unwrap();
+        ice
+    } else {
+        two_fluids(&grid, b, water, ("air", air()), Some(0.0), |x, k| {
+            TwoFluidCell {
+                pressure: P_ATM,
+                first: x[2] < 0.0,
+                free: (1.0 - f_solid[k] - f_plate[k]).max(1e-6),
+                velocity: [0.0; 3],
+            }
+        })
+    };
     let mut builder = SimulationBuilder::new(grid, b).ice(ice).solid(
         solid.name,
         solid.body,
@@ -409,7 +458,7 @@ fn a_projectile_perforates_the_plate_and_penetrates_the_water() {
 
 /// Straight into the water (no plate), dx = 6 mm, to 6 cm in the 12 cm tank: with the
 /// seed's locked exchange the cylinder plows the water of its whole S1 footprint along
-/// (fitted C_d 5.4, 6.5 times the disc's 0.82); with free slip the water flows past it.
+/// (fitted C_d 6.0, 7.3 times the disc's 0.82); with free slip the water flows past it.
 /// Asserted: locked above 4 x 0.82, slip within a factor 2 of 0.82 (the measurement of the
 /// drag itself is `projectile_drag_is_the_disc_cavitators`).
 #[test]
@@ -463,7 +512,7 @@ const DRAG: Options = Options {
 };
 
 /// Straight into the water at dx = 6 mm (radius/dx 1.9), to 12 cm: the fitted C_d is the
-/// disc cavitator's 0.82 within 10% (measured 0.806).
+/// disc cavitator's 0.82 within 10% (measured 0.793).
 #[test]
 fn projectile_drag_is_the_disc_cavitators() {
     let dx = 0.006;
@@ -477,12 +526,12 @@ fn projectile_drag_is_the_disc_cavitators() {
 /// A steel cylinder at 600 m/s driven through 7.8 cm of water, locked to it (the seed's
 /// exchange, which drags the most), onto the tank's bottom, where it comes to rest: its
 /// kinetic energy goes into the water and into its own plastic work. With the body's
-/// internal force on its own vertices ([`Numerics::solid_force_at_vertices`]) the ledger's
-/// energy imbalance (what the named sources do not explain) never rises above its start (0)
-/// and ends near -3.3e3 J (dissipated) of 9.4e3 J: asserted below 1e-3 of the initial
-/// energy. With the seed's transfer (the force through the cells, the default) the body
-/// stores more than the kinetic energy it loses and the imbalance rises to +8.1e3 J:
-/// reported, not asserted (a known gap, README).
+/// internal force on its own vertices ([`Numerics::solid_force_at_vertices`], the default)
+/// the ledger's energy imbalance (what the named sources do not explain) never rises above
+/// its start (0) and ends near -3.3e3 J (dissipated) of 9.4e3 J: asserted below 1e-3 of the
+/// initial energy. With the seed's transfer (the force through the cells) the body stores
+/// more than the kinetic energy it loses and the imbalance rises to +8.1e3 J: reported, not
+/// asserted (the seed's way, kept as an option).
 #[test]
 fn projectile_stopped_by_the_tank_bottom_creates_no_energy_with_the_force_at_vertices() {
     let dx = 0.006;
@@ -534,8 +583,9 @@ fn verify_projectile_into_water() {
     // failed points, pushed ahead of the nose and locked to the water, add to the disc's
     // drag. Asserted: below 1.5 x 0.82. Measured 1.12 over 4-12 cm (1.08 at dx = 6 mm) with
     // the slip rule alone; since cells a body fills to 9/10 stay locked (which keeps water
-    // pockets inside a cylinder 3.8 cells in radius from running at km/s) it is 1.44 (1.29
-    // at dx = 6 mm), and this verification FAILS: a known gap (README).
+    // pockets inside a cylinder 3.8 cells in radius from running at km/s) it is 1.42 (1.44
+    // with the seed's force transfer; 1.29 at dx = 6 mm), and this verification FAILS: a
+    // known gap (README).
     let dx = 0.004;
     let m = projectile_with(
         dx,
@@ -559,25 +609,20 @@ fn verify_projectile_into_water() {
 #[ignore = "full size: cargo xtask verify"]
 fn verify_projectile_drag_converges() {
     // No plate, free slip, the 18 cm tank, to 12 cm at radius/dx 1.9, 2.9 and 3.8.
-    // Measured: C_d 0.806, 0.808 and 1.103. At radius/dx 3.8 the local C_d is 0.72-0.85
-    // up to 7.4 cm of path and then rises to 1.47 by 12 cm, and the mass drifts by 2.4e-12
-    // (1e-13 to 3e-13 on the coarser grids): not yet understood (the README states it).
-    // Asserted: within 10% of the disc's 0.82 at radius/dx 1.9 and 2.9, those two within
-    // 5% of each other, and below 1.5 x 0.82 at 3.8.
+    // Measured: C_d 0.793, 0.775 and 0.772; mass drift 2.9e-13, 2.1e-13 and 2.4e-12.
+    // Asserted: within 10% of the disc's 0.82 at every resolution, the two finer within 5%
+    // of each other. (With the seed's transfer of the cylinder's internal force, through the
+    // cells, the fit was 0.806, 0.808 and 1.103: at radius/dx 3.8 the local C_d rose from
+    // 0.72-0.85 to 1.47 after 7.4 cm of path.)
     let mut cds = Vec::new();
     for dx in [0.006, 0.004, 0.003] {
         let m = projectile_with(dx, 0.12, DRAG);
         report(dx, &m);
-        if dx > 0.0035 {
-            assert!((m.cd / CD_DISC - 1.0).abs() < 0.1, "dx {dx}: C_d {}", m.cd);
-            assert!(m.mass_drift < 1e-12);
-        } else {
-            assert!(m.cd < 1.5 * CD_DISC, "dx {dx}: C_d {}", m.cd);
-            assert!(m.mass_drift < 1e-11);
-        }
+        assert!((m.cd / CD_DISC - 1.0).abs() < 0.1, "dx {dx}: C_d {}", m.cd);
+        assert!(m.mass_drift < 1e-11, "dx {dx}: mass drift {}", m.mass_drift);
         cds.push(m.cd);
     }
-    assert!((cds[1] / cds[0] - 1.0).abs() < 0.05, "C_d {cds:?}");
+    assert!((cds[2] / cds[1] - 1.0).abs() < 0.05, "C_d {cds:?}");
 }
 
 /// Exploration: `PROJECTILE_DX` (m), `PROJECTILE_DEPTH` (m), `PROJECTILE_PLATE` (0/1),
@@ -604,7 +649,7 @@ fn explore_projectile_into_water() {
         bottom: var("PROJECTILE_BOTTOM", "0.3").parse().unwrap(),
         fit_from: var("PROJECTILE_FIT_FROM", "0.023").parse().unwrap(),
         wall_below: var("PROJECTILE_WALL", "0") == "1",
-        force_at_vertices: var("PROJECTILE_FORCE_AT_VERTICES", "0") == "1",
+        force_at_vertices: var("PROJECTILE_FORCE_AT_VERTICES", "1") == "1",
     };
     let m = projectile_with(dx, depth, opt);
     report(dx, &m);

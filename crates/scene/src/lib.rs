@@ -56,7 +56,7 @@
 //!   cfl: (0, 1]                                                        [0.5]
 //!   numerics: (pressure: Explicit | Implicit [Explicit], advection: FirstOrder | SecondOrder
 //!              [SecondOrder], mpm_shape: S1 | Gimp [S1], flip_blend: [0, 1] [1.0],
-//!              solid_force: ThroughCells | AtVertices [ThroughCells]),
+//!              solid_force: ThroughCells | AtVertices [AtVertices]),
 //! )
 //! Material: Fluid(eos)
 //!         | Solid(density, eos [linear in the response's bulk modulus], response, failure [none])

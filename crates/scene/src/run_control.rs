@@ -83,17 +83,17 @@ pub enum MpmShape {
 /// Where a solid body's internal force acts in the coupled step.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
 pub enum SolidForce {
-    /// Through the cells, with the rest of their change (the seed's; the default).
-    #[default]
+    /// Through the cells, with the rest of their change (the seed's). A solid pressed against
+    /// a wall through water can then store more energy than it loses.
     ThroughCells,
     /// On the body's own vertices; the cells hand back pressure, gravity and exchange
-    /// (Uintah's split). Pairs the force's work with the stored stress power: a solid pressed
-    /// against a wall through water creates no energy (with `ThroughCells` it can).
+    /// (Uintah's split; the default). Pairs the force's work with the stored stress power.
+    #[default]
     AtVertices,
 }
 
 /// `numerics: (pressure: Implicit, advection: FirstOrder, mpm_shape: Gimp, flip_blend: 0.95,
-/// solid_force: AtVertices)`.
+/// solid_force: ThroughCells)`.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Numerics {
@@ -109,7 +109,7 @@ pub struct Numerics {
     /// Point velocity update: 1 = pure FLIP (the default), 0 = pure PIC; in [0, 1].
     #[serde(default = "default_flip")]
     pub flip_blend: f64,
-    /// Default `ThroughCells`.
+    /// Default `AtVertices`.
     #[serde(default)]
     pub solid_force: SolidForce,
 }
