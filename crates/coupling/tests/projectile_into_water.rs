@@ -512,7 +512,7 @@ const DRAG: Options = Options {
 };
 
 /// Straight into the water at dx = 6 mm (radius/dx 1.9), to 12 cm: the fitted C_d is the
-/// disc cavitator's 0.82 within 10% (measured 0.793).
+/// disc cavitator's 0.82 within 10% (measured 0.795).
 #[test]
 fn projectile_drag_is_the_disc_cavitators() {
     let dx = 0.006;
@@ -581,11 +581,9 @@ fn projectile_stopped_by_the_tank_bottom_creates_no_energy_with_the_force_at_ver
 fn verify_projectile_into_water() {
     // Through the plate at dx = 4 mm (radius/dx 2.9) to 12 cm in the 18 cm tank: the plate's
     // failed points, pushed ahead of the nose and locked to the water, add to the disc's
-    // drag. Asserted: below 1.5 x 0.82. Measured 1.12 over 4-12 cm (1.08 at dx = 6 mm) with
-    // the slip rule alone; since cells a body fills to 9/10 stay locked (which keeps water
-    // pockets inside a cylinder 3.8 cells in radius from running at km/s) it is 1.42 (1.44
-    // with the seed's force transfer; 1.29 at dx = 6 mm), and this verification FAILS: a
-    // known gap (README).
+    // drag. Asserted: below 1.5 x 0.82. Measured 1.081 over 4-12 cm (1.057 at dx = 6 mm).
+    // (While cells a body filled to 9/10 were kept locked to the fluids, it was 1.42, and
+    // 1.29 at dx = 6 mm.)
     let dx = 0.004;
     let m = projectile_with(
         dx,
@@ -609,7 +607,7 @@ fn verify_projectile_into_water() {
 #[ignore = "full size: cargo xtask verify"]
 fn verify_projectile_drag_converges() {
     // No plate, free slip, the 18 cm tank, to 12 cm at radius/dx 1.9, 2.9 and 3.8.
-    // Measured: C_d 0.793, 0.775 and 0.772; mass drift 2.9e-13, 2.1e-13 and 2.4e-12.
+    // Measured: C_d 0.795, 0.781 and 0.779; mass drift 2.9e-13, 2.2e-13 and 2.4e-12.
     // Asserted: within 10% of the disc's 0.82 at every resolution, the two finer within 5%
     // of each other. (With the seed's transfer of the cylinder's internal force, through the
     // cells, the fit was 0.806, 0.808 and 1.103: at radius/dx 3.8 the local C_d rose from

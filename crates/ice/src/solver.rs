@@ -1205,7 +1205,7 @@ impl IceSolver {
                                     .fold((0.0, 0.0), |acc, k| (acc.0 + wmass[k], acc.1 + wth[k]));
                                 let rho_fluid = if tf > 0.0 { mf / tf } else { 0.0 };
                                 for q in 0..ns {
-                                    if !slips_against(rho_fluid, tf, wrho[nm + q], wth[nm + q]) {
+                                    if !slips_against(rho_fluid, tf, wrho[nm + q]) {
                                         continue;
                                     }
                                     weight[nm + q] = surface_reach(wth[nm + q])
@@ -1718,7 +1718,7 @@ impl IceSolver {
                 let rho_fluid = if tf > 0.0 { mf / (v * tf) } else { 0.0 };
                 let mut reach = [1.0; MAX_MATERIALS];
                 for q in nm..nmt {
-                    if !slips_against(rho_fluid, tf, rho0[base + q], theta[base + q] / theta_sum) {
+                    if !slips_against(rho_fluid, tf, rho0[base + q]) {
                         normal[q] = [0.0; 3];
                     }
                     reach[q] = surface_reach(theta[base + q] / theta_sum);
@@ -2512,12 +2512,14 @@ fn face_slip_weight(a: usize, sides: [(f64, [f64; 3]); 2]) -> f64 {
 /// a surface normal) was accelerated tangentially to 2.4e11 m/s and took the time step to
 /// 5e-15 s.
 ///
-/// Nor in a cell the solid holds 9/10 of or more: the S1 spread gives a cell whose centre
-/// lies a cell inside a sharp surface 15/16, and deeper cells 1, so fluid there is inside
-/// the body. Free to slip, water and air pockets of 1-5% in the cells near the axis of a
-/// cylinder 3.8 cells in radius (the volume fraction's point noise) ran at 2-9 km/s.
-fn slips_against(rho_fluid: f64, theta_fluid: f64, rho_solid: f64, theta_solid: f64) -> bool {
-    rho_fluid >= 0.01 * rho_solid && theta_fluid >= 1e-3 && theta_solid < 0.9
+/// (Cells a body fills to 9/10 or more were once kept locked as well, against water and
+/// air pockets of 1-5% near the axis of a cylinder 3.8 cells in radius that ran at
+/// 2-9 km/s. Since the solid's internal force acts on its own vertices and cells a solid
+/// fills start without a fluid trace, the same cylinder runs without the rule with the
+/// fluids below 1 km/s, and the rule raised the drag of a cylinder pushing a plate's debris
+/// into water by a third.)
+fn slips_against(rho_fluid: f64, theta_fluid: f64, rho_solid: f64) -> bool {
+    rho_fluid >= 0.01 * rho_solid && theta_fluid >= 1e-3
 }
 
 /// How far the fluids and a slipping solid share their normal velocity in a cell (or at a
