@@ -1,6 +1,7 @@
 //! CPU time (of the one worker thread) of the phases of a solid step (10^6 points, S1, lean J2, USL, Dienes) on the
 //! benchmark's case: `cargo run --release -p mpm --example solid_step_phases [threads] [dienes|hw|none]
-//! [usl|usf|musl] [cells]` (`cells` per axis of the filled box, 2^3 points each; default 50).
+//! [usl|usf|musl] [cells] [steps]` (`cells` per axis of the filled box, 2^3 points each; default
+//! 50; `steps` timed, default 10, 200 for fewer than 10^5 points).
 
 use grid::Grid;
 use mpm::shape_functions::Lattice;
@@ -79,10 +80,17 @@ fn main() {
     )
     .expect("body");
     let dt = body.stable_time_step(0.3);
-    let steps = if n < 100_000 { 200 } else { 10 };
+    // steps timed (after one untimed): the fifth argument, else 200 for a small case, 10
+    let steps: usize = std::env::args()
+        .nth(5)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(if n < 100_000 { 200 } else { 10 });
     // a small case takes less than the clock's resolution per step: its mean over the steps
     let mean = n < 100_000;
     let mut t = [if mean { 0.0 } else { f64::INFINITY }; 4];
+    // the mean over the steps of every case (the thread's CPU time advances in scheduler
+    // ticks, of a few ms: the fastest step of a large case is rounded to a tick per phase)
+    let mut sum = [0.0; 4];
     pool.install(|| {
         for s in 0..=steps {
             let t0 = thread_cpu_seconds();
@@ -96,6 +104,9 @@ fn main() {
             let t4 = thread_cpu_seconds();
             if s > 0 {
                 let dts = [t1 - t0, t2 - t1, t3 - t2, t4 - t3];
+                for (acc, d) in sum.iter_mut().zip(dts) {
+                    *acc += d / steps as f64;
+                }
                 for (acc, d) in t.iter_mut().zip(dts) {
                     *acc = if mean {
                         *acc + d / steps as f64
@@ -133,5 +144,14 @@ fn main() {
         per(t[3]),
         per(t[1] + t[2] + t[3]),
         1e3 / per(t[1] + t[2] + t[3])
+    );
+    println!(
+        "mean of {steps} steps: sort {:.1}, project {:.1}, advance {:.1}, interpolate {:.1}; total without sort {:.1} ({:.2} M point-steps/s)",
+        per(sum[0]),
+        per(sum[1]),
+        per(sum[2]),
+        per(sum[3]),
+        per(sum[1] + sum[2] + sum[3]),
+        1e3 / per(sum[1] + sum[2] + sum[3])
     );
 }

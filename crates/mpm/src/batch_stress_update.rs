@@ -56,6 +56,8 @@ pub(crate) fn update_batch_stress<M: StressUpdate>(
     let d = sym_batch(l);
     model.update_batch(&mut s, hs, &d, dt)?;
     rotate_stress_batch(rotation, dt, l, &mut s);
+    // (point by point: the same operations on batch arrays, `F` transposed in and out,
+    // measured 28 ns per point slower)
     for q in 0..BATCH {
         let lq = point_of(l, q);
         // I + dt L

@@ -542,6 +542,11 @@ pub fn linear_row_lanes(lat: &Lattice, t: &[Lanes; 3]) -> LinearRowLanes {
 /// gradient, `sum_v f_v grad S_v`, into `gradient[field][axis][lane]`. Each sum is formed
 /// per vertex of a row over the rows in order, then the two vertices added: the operations
 /// of a point-by-point loop over [`LinearRows`], lane by lane.
+///
+/// Measured and left: the gradient from the differences across the cell's twelve edges
+/// (four products per point and axis instead of eight) made the gather with the stress
+/// update slower (104 against 96 ns per point): the differences, formed once per group of
+/// at most [`GROUP`] points, cost what the lanes save.
 #[inline(always)]
 pub fn interpolate_linear_lanes<const NF: usize, const NW: usize, const NG: usize>(
     rows: &LinearRowLanes,

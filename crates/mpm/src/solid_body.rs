@@ -899,6 +899,12 @@ impl<M: StressUpdate> SolidBody<M> {
 
     /// [`Self::deposit`] for S1 with the consistent mass: the eight sums of a vertex row's
     /// two vertices at once, in one [`PairRecord`] (the same terms as the general kernel).
+    ///
+    /// Measured and left: summing a run of points of one cell first (mass, volume and
+    /// momentum per vertex, the force per gradient axis as four sums per stress row, in
+    /// explicitly packed 4-lane registers: 40 % fewer operations) and adding the sums to
+    /// the records once per cell took 44 ns per point on the benchmark's case against 45.5
+    /// for this kernel; the arithmetic is not what bounds it.
     fn deposit_linear(&mut self, with_force: bool, pressure: Option<&[f64]>) {
         let lat = self.lat;
         let pts = &self.points;

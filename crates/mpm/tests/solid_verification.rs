@@ -200,7 +200,15 @@ fn verify_bar_axial_vibration() {
     //   at CFL 0.2;
     // - zeroing the acceleration of the small-mass vertices (not momentum conserving)
     //   throws the end point out of the grid; the neighbours' mass-weighted velocity in
-    //   the gradient at small-mass vertices leaves +1260 %.
+    //   the gradient at small-mass vertices leaves +1260 %;
+    // - it is created while a free-end vertex is reached by one point only, not where a
+    //   vertex holds a small mass (example `bar_free_end_energy`, the energy change summed
+    //   over the steps by the state at their end, N = 100): +3.2 % while the last point is
+    //   beyond x = L (7871 steps), +13.3 % while it is alone in the end cell [L - h, L]
+    //   (the point before it has crossed x = L - h, 5763 steps: the vertex x = L then holds
+    //   up to a whole point's mass, all of it the last point's), -2.0 % with two points in
+    //   the end cell (6566 steps); USL loses -12.9 %, -8.1 %, +3.0 % in the same states.
+    //   In USF the gradient velocity of such a vertex is that point's own velocity.
     // Asserted: the period for every order at every N; USL FLIP loses, never gains,
     // energy; MUSL FLIP drifts by less than 5 %.
     for cells in [25, 50, 100] {
