@@ -447,3 +447,73 @@ fn wing_tank_plates_from_the_primitive_and_from_the_mesh_carry_the_exact_mass() 
         }
     }
 }
+
+/// A copper block and the air around it moving together at 10 m/s (Uintah's MPMICE `advect`
+/// in small) under a finite exchange K, through the app's assembly: `{exchange}` is replaced
+/// by the effect.
+const BLOCK_WITH_AIR: &str = r#"(
+    name: "copper block translating with the air",
+    grid: (lower: (0.0, 0.0, 0.0), upper: (0.12, 0.12, 0.12), cells: (12, 12, 12)),
+    boundaries: (x_lower: Outflow, x_upper: Outflow, y_lower: Outflow, y_upper: Outflow,
+                 z_lower: Outflow, z_upper: Outflow),
+    materials: {
+        "air": Fluid(eos: IdealGas(gamma: 1.4, cv: 717.5)),
+        "copper": Solid(density: 8930.0,
+                        response: J2(e: 1.17e11, nu: 0.35, yield: 7e7, hardening: 1e8)),
+    },
+    regions: [(shape: Everywhere, fill: Material("air"), pressure: 101325.0,
+               velocity: (10.0, 0.0, 0.0))],
+    bodies: [Solid(name: "block", material: "copper",
+                   shape: Box(lower: (0.04, 0.04, 0.04), upper: (0.08, 0.08, 0.08)),
+                   velocity: (10.0, 0.0, 0.0))],
+    effects: [MomentumExchange({exchange})],
+    end_time: 1.0,
+)"#;
+
+/// The block translates with the air under a finite exchange as under the infinite one: over
+/// 300 steps (about 0.26 ms, the block moving 2.6 mm) no point departs from 10 m/s by more
+/// than 1e-8 m/s, the pressure stays at 1 atm within 1e-5, the ledger creates no energy
+/// (below 1e-10 of the initial) and keeps the momentum (the open faces' flux counted).
+/// Measured with K = 1e10 and 1e12 kg/(m^3 s) and infinite: 6.5e-10, 6.6e-10 and 6.6e-10 m/s,
+/// 1.3e-6 each, no energy created of 450 J, momentum imbalance 6e-14. (A weak
+/// K = 1e7, which a continuous body does not call for, lets the air of the block's surface
+/// cells slide off it: 2e-3 m/s, 5 atm in a surface cell.)
+#[test]
+fn a_block_translating_with_the_air_stays_with_it_under_a_finite_exchange() {
+    for k in ["1e10", "1e12", "Infinite"] {
+        let exchange = if k == "Infinite" {
+            "Infinite".to_string()
+        } else {
+            format!("Finite({k})")
+        };
+        let text = BLOCK_WITH_AIR.replace("{exchange}", &exchange);
+        let l = scene::load_str(&text, "block_with_air.ron", Path::new("."))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let (mut sim, _) = hydroram::assembly::assemble(&l.scene).unwrap_or_else(|e| panic!("{e}"));
+        let (mut du, mut dp) = (0.0f64, 0.0f64);
+        for _ in 0..300 {
+            sim.step_towards(1.0).unwrap_or_else(|e| panic!("{e}"));
+            for v in &sim.solids[0].body.points.velocity {
+                du = du.max((v[0] - 10.0).abs().max(v[1].abs()).max(v[2].abs()));
+            }
+            for p in &sim.ice.as_ref().unwrap().state.pressure {
+                dp = dp.max((p / 101325.0 - 1.0).abs());
+            }
+        }
+        let ledger = sim.ledger();
+        let e0 = ledger.initial.energy();
+        let created = ledger.energy_created();
+        let dm = ledger.momentum_imbalance();
+        println!(
+            "verify: app block with air, exchange {exchange}: max |u - 10 m/s| {du:.2e} m/s, max |p/p0 - 1| {dp:.2e}, energy created {created:.2e} of {e0:.3e} J, momentum imbalance {:.2e}",
+            dm[0]
+        );
+        assert!(du < 1e-8, "{exchange}: block velocity error {du:e}");
+        assert!(dp < 1e-5, "{exchange}: pressure error {dp:e}");
+        assert!(
+            created < 1e-10 * e0,
+            "{exchange}: energy created {created:e}"
+        );
+        assert!(dm.iter().all(|m| m.abs() < 1e-10), "{exchange}: {dm:?}");
+    }
+}

@@ -67,6 +67,9 @@ struct Outcome {
     projectile_speed: f64,
     projectile_mass: f64,
     limited_by: Vec<(String, usize)>,
+    /// The largest energy the ledger found created over the run, and the initial energy (J).
+    max_energy_created: f64,
+    initial_energy: f64,
 }
 
 fn run_wing_tank(file: &str, end_time: f64) -> Outcome {
@@ -96,6 +99,7 @@ fn run_wing_tank(file: &str, end_time: f64) -> Outcome {
     let start = std::time::Instant::now();
     let (mut gauge_max, mut gauge_arrival) = (0.0f64, None);
     let mut limited: Vec<(String, usize)> = Vec::new();
+    let mut max_energy_created = 0.0f64;
     while sim.time() < end_time * (1.0 - 1e-12) {
         let s = sim
             .step_towards(end_time)
@@ -104,6 +108,7 @@ fn run_wing_tank(file: &str, end_time: f64) -> Outcome {
             Some(e) => e.1 += 1,
             None => limited.push((s.limited_by.clone(), 1)),
         }
+        max_energy_created = max_energy_created.max(sim.ledger().energy_created());
         let p = sim.ice.as_ref().unwrap().pressure(gauge);
         assert!(p.is_finite());
         gauge_max = gauge_max.max(p);
@@ -142,10 +147,27 @@ fn run_wing_tank(file: &str, end_time: f64) -> Outcome {
         projectile_speed,
         projectile_mass,
         limited_by: limited,
+        max_energy_created,
+        initial_energy: l0.initial.energy(),
     }
 }
 
-fn check(file: &str, name: &str, end_time: f64, full: bool) {
+/// What a wing-tank run is checked for.
+#[derive(Clone, Copy, PartialEq)]
+enum Checks {
+    /// The verification to 0.2 ms: the nose past the panel, the shock at the gauge no sooner
+    /// than sound could bring it.
+    Fast,
+    /// The verification to the end: the panel perforated (the nose two radii below it, every
+    /// point around the entry failed), the shock no sooner than sound.
+    Full,
+    /// A hard variant: it stays stable (the run's own checks), conserves mass, creates no
+    /// energy, breaks the panel at the entry and loads the bottom panel; how far the
+    /// projectile gets and when the shock arrives are printed, not asserted.
+    Stable,
+}
+
+fn check(file: &str, name: &str, end_time: f64, checks: Checks) {
     let o = run_wing_tank(file, end_time);
     let t_impact = NOSE_GAP / V0;
     let t_sound = t_impact + (TOP_Z - GAUGE[2]) / C_WATER;
@@ -161,6 +183,11 @@ fn check(file: &str, name: &str, end_time: f64, full: bool) {
     println!(
         "verify: wing tank {name}: mass relative change {:.2e} (tolerance 1e-12)",
         o.mass_change
+    );
+    println!(
+        "verify: wing tank {name}: largest energy created {:.3e} J of the initial {:.3e} J \
+         (tolerance 1e-3 of it)",
+        o.max_energy_created, o.initial_energy
     );
     println!(
         "verify: wing tank {name}: projectile nose at z = {:.3} in (top panel {:.4} in); \
@@ -187,6 +214,10 @@ fn check(file: &str, name: &str, end_time: f64, full: bool) {
     );
     assert!(o.mass_change < 1e-12, "{o:?}");
     assert!(
+        o.max_energy_created < 1e-3 * o.initial_energy,
+        "energy created: {o:?}"
+    );
+    assert!(
         o.failed_near_entry > 0,
         "no failed points at the entry: {o:?}"
     );
@@ -197,11 +228,14 @@ fn check(file: &str, name: &str, end_time: f64, full: bool) {
     let arrival = o
         .gauge_arrival
         .unwrap_or_else(|| panic!("no shock at the gauge: {o:?}"));
+    if checks == Checks::Stable {
+        return;
+    }
     assert!(
         arrival > t_impact + 0.75 * (t_sound - t_impact),
         "the pressure rose before sound could arrive: {o:?}"
     );
-    if full {
+    if checks == Checks::Full {
         assert!(o.nose_z < TOP_Z - 2.0 * RADIUS, "no perforation: {o:?}");
         assert_eq!(o.failed_near_entry, o.top_points_near_entry, "{o:?}");
     } else {
@@ -212,13 +246,18 @@ fn check(file: &str, name: &str, end_time: f64, full: bool) {
 /// The fast version: to 0.2 ms (the panel failing at the entry, the bottom panel moving).
 #[test]
 fn wing_tank_perforates_the_top_panel_and_the_shock_reaches_the_bottom() {
-    check("wing_tank_quarter.ron", "to 0.2 ms", 2e-4, false);
+    check("wing_tank_quarter.ron", "to 0.2 ms", 2e-4, Checks::Fast);
 }
 
 #[test]
 #[ignore = "full size: cargo xtask verify"]
 fn verify_wing_tank() {
-    check("wing_tank_quarter.ron", "to its end time 2 ms", 2e-3, true);
+    check(
+        "wing_tank_quarter.ron",
+        "to its end time 2 ms",
+        2e-3,
+        Checks::Full,
+    );
 }
 
 /// The 2x finer preset to 2 ms (about 3700 steps, 15 to 25 minutes on two cores): the
@@ -232,7 +271,42 @@ fn stability_wing_tank_fine() {
         "wing_tank_quarter_fine.ron",
         "2x finer, to its end time 2 ms",
         2e-3,
-        true,
+        Checks::Full,
+    );
+}
+
+/// The seed model with the plates' rotary inertia unscaled (about 8x more steps, the plate
+/// layers' plane-stress return with softening through the perforation at their true
+/// rotational limit), to 2 ms.
+#[test]
+#[ignore = "hard case, full size: cargo xtask stability"]
+fn stability_wing_tank_unscaled() {
+    check(
+        "wing_tank_quarter_unscaled.ron",
+        "unscaled rotary inertia, to its end time 2 ms",
+        2e-3,
+        Checks::Stable,
+    );
+}
+
+/// The seed model with pure water that cavitates at its vapour pressure instead of the 1% air
+/// mixture (the variant the seed could not run), to 2 ms. Measured: 8672 steps, mass change
+/// 3.0e-14, no energy created; the projectile stops in the panel (nose 0.79 in below it,
+/// 7.4 m/s at the end); the deep gauge passes 10 atm at 28 us, before sound from the impact
+/// could be there (111 us). That is the grid, not the water: at the seed's cells the
+/// projectile's spread pushes the top water cell from the start (a cell below its nose), and
+/// pure water answers with a water hammer of about 1e8 Pa (7e7 Pa in the second cell at
+/// 12 us) whose first-order front reaches two to three cells ahead at 1e-2 to 1e-3 of it
+/// (1.1e7, 7.8e5 and 1.4e5 Pa in the next three cells), so 10 atm comes early. With the 1%
+/// air of the seed's mixture the same front carries about 1e7 Pa.
+#[test]
+#[ignore = "hard case, full size: cargo xtask stability"]
+fn stability_wing_tank_cavitation() {
+    check(
+        "wing_tank_cavitation.ron",
+        "cavitation model, to its end time 2 ms",
+        2e-3,
+        Checks::Stable,
     );
 }
 

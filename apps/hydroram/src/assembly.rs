@@ -290,12 +290,6 @@ pub fn unsupported(s: &Scene) -> Vec<Unsupported> {
                      lifts the rotational one to the membrane one)"
                 ),
             ),
-            Effect::MomentumExchange(Exchange::Finite(_)) if !s.bodies.is_empty() => add(
-                path,
-                format!(
-                    "effects[{i}]: finite momentum exchange with solids and plates is not mapped by this build"
-                ),
-            ),
             _ => {}
         }
     }
@@ -310,15 +304,29 @@ pub fn unsupported(s: &Scene) -> Vec<Unsupported> {
     v
 }
 
+/// The finite exchange coefficient (kg/(m^3 s)) that stands for the infinite one in a scene
+/// with a finite K: between a plate and anything else, and between two solids. A plate is a
+/// wall, not a dispersed phase: under a finite K the fluid that follows it across its face
+/// into the cell behind it drifts on into the fluid there (a water-air plate test leaked
+/// 1.8e-7 of the water with K = 1e10 on the plate, 3.6e-10 with 1e15, as with the infinite
+/// exchange); and two bodies under a finite K would pass through each other.
+pub const LOCKING_EXCHANGE: f64 = 1e15;
+
 /// The Eulerian solver of the scene's fluids, initialized from the regions, or `None` without
 /// fluids.
 ///
 /// `solid_fraction`: per cell, the volume fraction the solids take (empty without solids); the
 /// fluids fill the rest in their region proportions (none where the solids fill the cell).
+/// `solids`, `plates`: the numbers of solid and plate bodies that will share the cells, in
+/// the simulation's order (solids, then plates). A finite exchange couples the fluids with
+/// each other and with the solids by the scene's K; every pair with a plate, and two solids,
+/// stay locked ([`LOCKING_EXCHANGE`]).
 pub fn ice_of(
     s: &Scene,
     grid: &Grid,
     solid_fraction: &[f64],
+    solids: usize,
+    plates: usize,
 ) -> Result<Option<IceSolver>, AssemblyError> {
     let fluids = s.fluids_in_use();
     if fluids.is_empty() {
@@ -340,9 +348,17 @@ pub fn ice_of(
         match s.momentum_exchange() {
             None | Some((_, Exchange::Infinite)) => MomentumExchange::Infinite,
             Some((_, Exchange::Finite(k))) => {
-                let mut m = vec![*k; n * n];
+                let nf = n;
+                let n = nf + solids + plates;
+                let mut m = vec![0.0; n * n];
                 for a in 0..n {
-                    m[a * n + a] = 0.0;
+                    for b in 0..n {
+                        if a != b {
+                            // a fluid with a fluid or a solid: the scene's drag
+                            let drag = (a < nf || b < nf) && a.max(b) < nf + solids;
+                            m[a * n + b] = if drag { *k } else { LOCKING_EXCHANGE.max(*k) };
+                        }
+                    }
                 }
                 MomentumExchange::Finite(m)
             }
@@ -491,7 +507,7 @@ pub fn assemble(s: &Scene) -> Result<(Simulation, AssemblyNotes), AssemblyError>
             )?);
         }
     }
-    if let Some(ice) = ice_of(s, &grid, &solid_fraction)? {
+    if let Some(ice) = ice_of(s, &grid, &solid_fraction, solids.len(), plates.len())? {
         b = b.ice(ice);
     }
     for m in solids {

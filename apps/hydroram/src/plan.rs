@@ -418,11 +418,24 @@ pub fn plan(s: &Scene) -> Plan {
     }
     if all.len() > 1 {
         match s.momentum_exchange() {
-            Some((i, x)) => add(
-                Phase::EveryStep,
-                Stage::MomentumExchange(x.clone()),
-                format!("effects[{i}]"),
-            ),
+            Some((i, x)) => {
+                let solids = s
+                    .bodies
+                    .iter()
+                    .filter(|b| matches!(b, scene::Body::Solid { .. }))
+                    .count();
+                let plates = s.bodies.len() - solids;
+                let locked = if matches!(x, Exchange::Finite(_)) && (plates > 0 || solids > 1) {
+                    "; the pairs with a plate and between solids stay locked (K = 1e15)"
+                } else {
+                    ""
+                };
+                add(
+                    Phase::EveryStep,
+                    Stage::MomentumExchange(x.clone()),
+                    format!("effects[{i}]{locked}"),
+                )
+            }
             None => add(
                 Phase::EveryStep,
                 Stage::MomentumExchange(Exchange::Infinite),

@@ -25,6 +25,7 @@ use common::*;
 use constitutive::{Eos, SolidModel, Tait};
 use coupling::{Numerics, SimulationBuilder};
 use grid::{Boundaries, BoundaryKind, Grid};
+use ice::{IceConfig, MomentumExchange};
 use mpm::{
     DomainFaces, FaceCondition, LayerPlacement, Layers, PlateBody, PlatePoints, PlateSettings,
     VertexConstraints,
@@ -49,6 +50,17 @@ struct Run {
 }
 
 fn plate_between_water_and_air(walls: bool, clamped: bool, rho_p: f64, h: f64, t_end: f64) -> Run {
+    plate_between_water_and_air_with(walls, clamped, rho_p, h, t_end, MomentumExchange::Infinite)
+}
+
+fn plate_between_water_and_air_with(
+    walls: bool,
+    clamped: bool,
+    rho_p: f64,
+    h: f64,
+    t_end: f64,
+    exchange: MomentumExchange,
+) -> Run {
     let (dz, nz, k_plate) = (0.01, 40usize, 20usize);
     let nx = if clamped { 4 } else { 2 };
     let grid = Grid::from_spacing([0.0; 3], [dz, dz, dz], [nx, nx, nz]).unwrap();
@@ -91,7 +103,12 @@ fn plate_between_water_and_air(walls: bool, clamped: bool, rho_p: f64, h: f64, t
     let mut b = Boundaries::uniform(BoundaryKind::Symmetry);
     b.lower[2] = BoundaryKind::Wall;
     b.upper[2] = BoundaryKind::Wall;
-    let ice = two_fluids(&grid, b, ("water", water), ("air", air), None, |x, _| {
+    let config = IceConfig {
+        thermal: false,
+        exchange,
+        ..IceConfig::default()
+    };
+    let ice = two_fluids_with(&grid, b, ("water", water), ("air", air), config, |x, _| {
         let k = (x[2] / dz).floor() as usize;
         let above = x[2] > zp;
         TwoFluidCell {
@@ -243,4 +260,32 @@ fn a_clamped_plate_holds_the_pressure_difference_stably_without_leaking() {
             run.constraint_impulse
         );
     }
+}
+
+/// The clamped composite plate of the test above under a finite exchange, K = 1e10 kg/(m^3 s)
+/// between water and air and the locking 1e15 with the plate (as a scene's Finite(k) maps
+/// it): the plate still holds the pressure difference and no water reaches the air side,
+/// with the wall faces. Measured: leak 3.6e-10 (as with the infinite exchange), mean plate
+/// velocity at most 0.265 m/s.
+#[test]
+fn a_clamped_plate_under_a_finite_exchange_holds_the_pressure_without_leaking() {
+    // water-air K; every pair with the plate at the locking 1e15 (a scene's Finite(k) does
+    // the same): with K = 1e10 for the plate too, the water that follows the plate across
+    // its face into the cell below drifts on into the air there (leak 1.8e-7; 2.4e-9 with
+    // 1e12 for the plate, 3.6e-10 with 1e15 and 1e18, as with the infinite exchange).
+    let k = 1e10;
+    let kp = 1e15;
+    let exchange = MomentumExchange::Finite(vec![0.0, k, kp, k, 0.0, kp, kp, kp, 0.0]);
+    let run = plate_between_water_and_air_with(true, true, 1600.0, 0.0026, 2.0e-4, exchange);
+    let u_max = run.history.iter().map(|h| h.1.abs()).fold(0.0, f64::max);
+    println!(
+        "verify: coupling plate in fluid: clamped composite plate, finite exchange K = {k:e}: {} \
+         steps, mean plate velocity max {u_max:.3} m/s (a free plate would reach {:.3}), \
+         largest rotation rate {:.1} 1/s, water leaked below {:.1e}, mass drift {:.1e}",
+        run.steps, run.u_inf, run.max_rotation, run.leak, run.mass_drift
+    );
+    assert!(u_max < 0.5 * run.u_inf, "u_max {u_max}");
+    assert!(run.max_rotation < 200.0, "rotation {}", run.max_rotation);
+    assert!(run.leak < 1e-8, "leak {}", run.leak);
+    assert!(run.mass_drift < 1e-12);
 }

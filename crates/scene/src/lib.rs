@@ -46,7 +46,9 @@
 //!                   supports [none]: [(face: XLower|..|ZUpper, kind: Clamped | SimplySupported)]) ],
 //!   effects: [ MomentumExchange(Infinite | Finite(k)), Thermal, Viscosity(mu), Gravity((gx,gy,gz)*),
 //!              Cavitation(p), Failure, RotaryInertiaScaling(factor >= 1) | PlateSubcycling ],
-//!              [with several materials and no MomentumExchange: Infinite]
+//!              [with several materials and no MomentumExchange: Infinite; Finite(k), k in
+//!               kg/(m^3 s), couples fluids with fluids and with solids; pairs with a plate
+//!               and between solids stay locked]
 //!   probes: [ Pressure(name, at*), PlateVelocity(name, plate, near*, component: X|Y|Z),
 //!             PlateAcceleration(..same..), PlateStrain(name, plate, near*, surface: Top|Bottom,
 //!             component: XX|YY|ZZ|XY|YZ|XZ) ],                        [names: pressure_0, ...]

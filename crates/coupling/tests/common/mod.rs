@@ -193,7 +193,7 @@ pub fn two_fluids(
     first: (&str, Eos),
     second: (&str, Eos),
     cavitation: Option<f64>,
-    mut cell: impl FnMut([f64; 3], usize) -> TwoFluidCell,
+    cell: impl FnMut([f64; 3], usize) -> TwoFluidCell,
 ) -> IceSolver {
     let config = IceConfig {
         thermal: false,
@@ -201,6 +201,18 @@ pub fn two_fluids(
         cavitation: cavitation.map(|pressure| ice::Cavitation { pressure }),
         ..IceConfig::default()
     };
+    two_fluids_with(grid, boundaries, first, second, config, cell)
+}
+
+/// [`two_fluids`] with the given solver configuration.
+pub fn two_fluids_with(
+    grid: &Grid,
+    boundaries: Boundaries,
+    first: (&str, Eos),
+    second: (&str, Eos),
+    config: IceConfig,
+    mut cell: impl FnMut([f64; 3], usize) -> TwoFluidCell,
+) -> IceSolver {
     let mut ice = IceSolver::new(
         grid,
         boundaries,
