@@ -69,6 +69,9 @@ struct Outcome {
     limited_by: Vec<(String, usize)>,
     /// The largest energy the ledger found created over the run, and the initial energy (J).
     max_energy_created: f64,
+    /// The largest rise of the ledger's imbalance over any part of the run (J): energy created
+    /// then, even where earlier dissipation keeps the imbalance below zero.
+    max_energy_rise: f64,
     initial_energy: f64,
 }
 
@@ -100,6 +103,7 @@ fn run_wing_tank(file: &str, end_time: f64) -> Outcome {
     let (mut gauge_max, mut gauge_arrival) = (0.0f64, None);
     let mut limited: Vec<(String, usize)> = Vec::new();
     let mut max_energy_created = 0.0f64;
+    let (mut lowest_imbalance, mut max_energy_rise) = (0.0f64, 0.0f64);
     while sim.time() < end_time * (1.0 - 1e-12) {
         let s = sim
             .step_towards(end_time)
@@ -108,7 +112,10 @@ fn run_wing_tank(file: &str, end_time: f64) -> Outcome {
             Some(e) => e.1 += 1,
             None => limited.push((s.limited_by.clone(), 1)),
         }
+        let imbalance = sim.ledger().energy_imbalance();
         max_energy_created = max_energy_created.max(sim.ledger().energy_created());
+        lowest_imbalance = lowest_imbalance.min(imbalance);
+        max_energy_rise = max_energy_rise.max(imbalance - lowest_imbalance);
         let p = sim.ice.as_ref().unwrap().pressure(gauge);
         assert!(p.is_finite());
         gauge_max = gauge_max.max(p);
@@ -148,6 +155,7 @@ fn run_wing_tank(file: &str, end_time: f64) -> Outcome {
         projectile_mass,
         limited_by: limited,
         max_energy_created,
+        max_energy_rise,
         initial_energy: l0.initial.energy(),
     }
 }
@@ -185,9 +193,9 @@ fn check(file: &str, name: &str, end_time: f64, checks: Checks) {
         o.mass_change
     );
     println!(
-        "verify: wing tank {name}: largest energy created {:.3e} J of the initial {:.3e} J \
-         (tolerance 1e-3 of it)",
-        o.max_energy_created, o.initial_energy
+        "verify: wing tank {name}: largest energy created {:.3e} J, largest rise of the \
+         ledger's imbalance {:.3e} J, of the initial {:.3e} J (tolerance 1e-3 of it, both)",
+        o.max_energy_created, o.max_energy_rise, o.initial_energy
     );
     println!(
         "verify: wing tank {name}: projectile nose at z = {:.3} in (top panel {:.4} in); \
@@ -216,6 +224,10 @@ fn check(file: &str, name: &str, end_time: f64, checks: Checks) {
     assert!(
         o.max_energy_created < 1e-3 * o.initial_energy,
         "energy created: {o:?}"
+    );
+    assert!(
+        o.max_energy_rise < 1e-3 * o.initial_energy,
+        "energy created over a part of the run: {o:?}"
     );
     assert!(
         o.failed_near_entry > 0,
@@ -260,10 +272,12 @@ fn verify_wing_tank() {
     );
 }
 
-/// The 2x finer preset to 2 ms (about 3700 steps, 15 to 25 minutes on two cores): the
-/// projectile crosses the water fast enough to hit the domain's bottom wall below the
-/// bottom panel at about 350 m/s, and the water jets out of the ruptured bottom panel into
-/// the nearly emptied air there, the hard part of this case.
+/// The 2x finer preset to 2 ms (3175 steps, 12 to 20 minutes on two cores): the projectile
+/// crosses the water fast enough to hit the domain's bottom wall below the bottom panel at
+/// about 400 m/s, and the water jets out of the ruptured bottom panel into the nearly
+/// emptied air there, the hard part of this case. FAILS (a known gap, README): while the
+/// crushed projectile lies on the floor its rim's lone points ring and the ledger's imbalance
+/// rises by 2.6e3 J (8% of the initial energy) between 0.64 and 0.69 ms.
 #[test]
 #[ignore = "hard case, full size: cargo xtask stability"]
 fn stability_wing_tank_fine() {

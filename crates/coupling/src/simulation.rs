@@ -91,9 +91,11 @@ pub struct Numerics {
     /// each. The seed's way smooths the force while the points' rate of deformation is not
     /// smoothed, and the two no longer pair: a steel cylinder driven through water onto a
     /// wall stores more energy than it loses (the ledger shows up to 8.1e3 J created of
-    /// 9.4e3 J). The vertex way pairs them (MPM's own discrete work identity); the finer
-    /// wing-tank preset's projectile (one cell in radius) still becomes unstable with it at
-    /// 0.3 ms, for a reason not yet found, and that preset keeps the seed's way.
+    /// 9.4e3 J). The vertex way pairs them (MPM's own discrete work identity). It does not
+    /// share the force on a vertex that a body barely reaches with the fluid of its cells
+    /// (the exchange acts on cell means): the lone points at the rim of a projectile one cell
+    /// in radius (the finer wing-tank preset) ring with pure FLIP from 0.3 ms, and that
+    /// preset sets a 5% PIC share.
     pub solid_force_at_vertices: bool,
 }
 
