@@ -529,6 +529,13 @@ impl Simulation {
     /// The totals of each component: `"fluids"` (every Eulerian material) when there are
     /// any, then each solid and each plate under its name, in that order.
     pub fn totals_by_component(&self) -> Vec<(String, Totals)> {
+        self.components(true)
+    }
+
+    /// [`Simulation::totals_by_component`]; without `stored_energy` the barotropic fluids'
+    /// compression energy is left at 0 (it is finite by construction, and the finiteness check
+    /// after each step need not pay for it).
+    fn components(&self, stored_energy: bool) -> Vec<(String, Totals)> {
         let mut out = Vec::with_capacity(1 + self.solids.len() + self.plates.len());
         if let Some(ice) = &self.ice {
             let nm = ice.num_materials();
@@ -546,7 +553,11 @@ impl Simulation {
                 kinetic_energy: ke,
                 internal_energy: if st.energy.is_empty() {
                     // barotropic fluids: the compression energy their EOS stores
-                    crate::conservation::barotropic_fluid_energy(ice).energy
+                    if stored_energy {
+                        crate::conservation::barotropic_fluid_energy(ice).energy
+                    } else {
+                        0.0
+                    }
                 } else {
                     ice.total_energy() - ke
                 },
@@ -1163,7 +1174,7 @@ impl Simulation {
 
     /// Finds the first non-finite cell or point value and names it with its state.
     fn check_finite(&self) -> Result<(), CouplingError> {
-        if self.totals().is_finite() {
+        if self.components(false).iter().all(|(_, t)| t.is_finite()) {
             return Ok(());
         }
         if let Some(ice) = &self.ice {

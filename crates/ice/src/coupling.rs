@@ -151,8 +151,9 @@ impl LagrangianMaterial {
                 ));
             }
             for (c, n) in self.slip_normal.iter().enumerate() {
-                let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-                if !(len.is_finite() && (len == 0.0 || (len - 1.0).abs() < 1e-9)) {
+                // |n|^2 within 2e-9 of 1 is |n| within 1e-9 of 1 (no square root per cell)
+                let len2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+                if !(len2.is_finite() && (len2 == 0.0 || (len2 - 1.0).abs() < 2e-9)) {
                     return err(format!(
                         "cell {c}: slip normal {n:?} must be a unit vector or zero"
                     ));

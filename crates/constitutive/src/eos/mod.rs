@@ -393,16 +393,30 @@ pub(crate) fn finite_result(
     }
 }
 
+/// `1 / k!` for `k = 0..=15`.
+const INVERSE_FACTORIALS: [f64; 16] = {
+    let mut a = [1.0; 16];
+    let mut f = 1.0;
+    let mut k = 1;
+    while k < 16 {
+        f *= k as f64;
+        a[k] = 1.0 / f;
+        k += 1;
+    }
+    a
+};
+
 /// `expm1(x) - x = x^2/2! + x^3/3! + ...`, without the cancellation of the difference for small
 /// `|x|` (series below 0.2: 14 terms, truncation under 1e-19 of the sum).
 pub(crate) fn expm1_minus_x(x: f64) -> f64 {
     if x.abs() < 0.2 {
-        // Horner in x of sum_{k=2}^{15} x^k / k!
+        // Horner in x of sum_{k=2}^{15} x^k / k!, with the reciprocal factorials as constants
+        // (no division: the energy ledger evaluates this per cell and material every step)
         let mut s = 0.0;
-        for k in (2..=15).rev() {
-            s = (s + 1.0) * x / k as f64;
+        for c in INVERSE_FACTORIALS[2..].iter().rev() {
+            s = s * x + c;
         }
-        s * x
+        s * x * x
     } else {
         x.exp_m1() - x
     }
