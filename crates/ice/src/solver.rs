@@ -1173,8 +1173,24 @@ impl IceSolver {
                                 wmass[k] = 0.5 * (ml / vl + mr / vr);
                             }
                         }
+                        let slip_here =
+                            !solid_normal.is_empty() && (solid_any[lc] || solid_any[rc]);
                         // A single material has nothing to exchange with.
-                        if nmt > 1 {
+                        if nmt > 1 && !slip_here && matches!(exchange, MomentumExchange::Infinite) {
+                            // the mass-weighted common velocity (as `exchange_velocities`,
+                            // in the face-normal component only)
+                            let mt: f64 = wmass[..nmt].iter().sum();
+                            if mt > 0.0 {
+                                let mut sum = 0.0;
+                                for k in 0..nmt {
+                                    sum += wmass[k] * u[k];
+                                }
+                                let common = sum / mt;
+                                for v in u[..nmt].iter_mut() {
+                                    *v = common;
+                                }
+                            }
+                        } else if nmt > 1 {
                             let mut wth = [0.0; MAX_MATERIALS];
                             let mut wrho = [0.0; MAX_MATERIALS];
                             let mut u3 = [[0.0f64; 3]; MAX_MATERIALS];
@@ -1191,7 +1207,7 @@ impl IceSolver {
                                 wrho[k] = 0.5 * (rl0 + rr0);
                                 u3[k][0] = u[k];
                             }
-                            if !solid_normal.is_empty() && (solid_any[lc] || solid_any[rc]) {
+                            if slip_here {
                                 let mut weight = [1.0; MAX_MATERIALS];
                                 // the locked group: the fluids and the Lagrangian materials
                                 // locked on both sides (plates, bodies' interiors)
