@@ -426,9 +426,12 @@ pub fn plan(s: &Scene) -> Plan {
                     .count();
                 let plates = s.bodies.len() - solids;
                 let locked = if matches!(x, Exchange::Finite(_)) && (plates > 0 || solids > 1) {
-                    "; the pairs with a plate and between solids stay locked (K = 1e15)"
+                    format!(
+                        "; the pairs with a plate and between solids stay locked (K = {})",
+                        sig(crate::assembly::LOCKING_EXCHANGE)
+                    )
                 } else {
-                    ""
+                    String::new()
                 };
                 add(
                     Phase::EveryStep,
