@@ -33,18 +33,16 @@ fn bench(c: &mut Criterion) {
             )
         },
     );
-    // fluid only: the ice crate alone against the same solver through the coupling
+    // fluid only: the ice crate alone against the same solver through the coupling, each
+    // stepping on as in a run (buffers warm, no clone per step)
     let grid = Grid::from_spacing([0.0; 3], [0.01; 3], [50, 50, 50]).unwrap();
     let alone = ice(&grid, &vec![0.0; grid.num_cells()], [10.0, 0.0, 0.0]);
+    let mut s = alone.clone();
     g.bench_function("fluid only 50^3: ice alone (stable_dt + step)", |b| {
-        b.iter_batched(
-            || alone.clone(),
-            |mut s| {
-                let dt = s.stable_dt().unwrap();
-                s.step(dt, &mut []).unwrap();
-            },
-            BatchSize::LargeInput,
-        )
+        b.iter(|| {
+            let dt = s.stable_dt().unwrap();
+            s.step(dt, &mut []).unwrap();
+        })
     });
     for retries in [0usize, 4] {
         let sim = SimulationBuilder::new(grid, Boundaries::uniform(BoundaryKind::Outflow))
@@ -58,18 +56,76 @@ fn bench(c: &mut Criterion) {
             })
             .build()
             .unwrap();
+        let mut s = sim;
         g.bench_function(
             format!("fluid only 50^3: through the coupling (step_towards, max_retries {retries})"),
-            |b| {
-                b.iter_batched(
-                    || sim.clone(),
-                    |mut s| s.step_towards(1.0).map(|_| ()).unwrap(),
-                    BatchSize::LargeInput,
-                )
-            },
+            |b| b.iter(|| s.step_towards(1.0).map(|_| ()).unwrap()),
+        );
+    }
+    // solid only: the mpm crate alone against the same body through the coupling
+    let grid = Grid::from_spacing([0.0; 3], [0.01; 3], [30, 30, 30]).unwrap();
+    let body = compressed_copper_block(&grid);
+    let eos = body.model.solid_eos(8930.0, 0.0).unwrap();
+    let mut alone = body.clone();
+    let cfl = Numerics::default().solid_cfl;
+    g.bench_function(
+        "solid only, 64 000 points: mpm alone (stable_time_step + step)",
+        |b| {
+            b.iter(|| {
+                let dt = alone.stable_time_step(cfl);
+                alone.step(dt, [0.0; 3]).unwrap();
+            })
+        },
+    );
+    for retries in [0usize, 4] {
+        let mut s = SimulationBuilder::new(grid, Boundaries::uniform(BoundaryKind::Outflow))
+            .solid("copper", body.clone(), eos)
+            .numerics(Numerics {
+                time_step: TimeStepControl {
+                    max_retries: retries,
+                    ..TimeStepControl::default()
+                },
+                ..Numerics::default()
+            })
+            .build()
+            .unwrap();
+        g.bench_function(
+            format!(
+                "solid only, 64 000 points: through the coupling (step_towards, max_retries {retries})"
+            ),
+            |b| b.iter(|| s.step_towards(1.0).map(|_| ()).unwrap()),
         );
     }
     g.finish();
+}
+
+/// A 20^3-cell copper block (J2 plasticity, 2^3 points per cell) centred in `grid`, under a
+/// uniaxial compression at 1000 /s.
+fn compressed_copper_block(grid: &Grid) -> mpm::SolidBody<constitutive::SolidModel> {
+    use mpm::shape_functions::Lattice;
+    use mpm::{DomainFaces, SolidBody, SolidPoints, SolidSettings, VertexConstraints};
+    let copper = constitutive::SolidModel::j2(117e9, 0.35, 70e6, 100e6).unwrap();
+    let (lo, hi) = (0.05, 0.25);
+    let pts = SolidPoints::fill_box(
+        &Lattice::new(grid),
+        [lo; 3],
+        [hi; 3],
+        [2, 2, 2],
+        8930.0,
+        |_| true,
+        |x| [-1e3 * (x[0] - 0.15), 0.0, 0.0],
+    )
+    .unwrap();
+    assert_eq!(pts.len(), 64_000);
+    SolidBody::new(
+        grid,
+        pts,
+        copper,
+        8930.0,
+        SolidSettings::default(),
+        VertexConstraints::from_faces(grid, &DomainFaces::free()),
+    )
+    .unwrap()
 }
 
 criterion_group!(benches, bench);

@@ -32,17 +32,49 @@ fn main() {
         .build()
         .unwrap();
     let (mut ta, mut tc) = (0.0, 0.0);
-    let steps = 10;
-    for _ in 0..steps {
+    let steps: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(10);
+    let order = std::env::args().nth(2).unwrap_or_default();
+    let mut step_alone = |ta: &mut f64| {
         let t0 = Instant::now();
         let dt = alone.stable_dt().unwrap();
         alone.step(dt, &mut []).unwrap();
-        ta += t0.elapsed().as_secs_f64();
+        *ta += t0.elapsed().as_secs_f64();
+    };
+    let mut step_coupled = |tc: &mut f64| {
         let t0 = Instant::now();
         sim.step_towards(1.0).unwrap();
-        tc += t0.elapsed().as_secs_f64();
+        *tc += t0.elapsed().as_secs_f64();
+    };
+    if order == "alone-first" {
+        for _ in 0..steps {
+            step_alone(&mut ta);
+        }
+        for _ in 0..steps {
+            step_coupled(&mut tc);
+        }
+    } else if order == "coupled-first" {
+        for _ in 0..steps {
+            step_coupled(&mut tc);
+        }
+        for _ in 0..steps {
+            step_alone(&mut ta);
+        }
+    } else {
+        for _ in 0..steps {
+            step_alone(&mut ta);
+            step_coupled(&mut tc);
+        }
     }
     assert_eq!(&sim.ice.as_ref().unwrap().state, &alone.state);
+    for (stage, t) in &sim.stage_seconds().entries {
+        println!(
+            "  through the coupling, {stage}: {:.2} ms/step",
+            1e3 * t / steps as f64
+        );
+    }
     println!(
         "fluid only {n}^3: ice alone {:.1} ms/step, through the coupling {:.1} ms/step ({:+.1}%), states identical",
         1e3 * ta / steps as f64,

@@ -82,6 +82,53 @@ pub fn barotropic_fluid_energy(ice: &ice::IceSolver) -> BarotropicFluidEnergy {
     out
 }
 
+/// Cells per block of the sums in [`eulerian_totals`].
+const SUM_BLOCK_CELLS: usize = 2048;
+
+/// Mass, momentum, kinetic energy and (with the energy equation) internal energy of the
+/// Eulerian materials of `ice`; the internal energy is 0 without the energy equation (the
+/// barotropic stored energy is [`barotropic_fluid_energy`]'s). One pass over the cells, in
+/// blocks of a fixed number of cells summed in parallel and the block sums added in order:
+/// the same bits for any number of threads.
+pub fn eulerian_totals(ice: &ice::IceSolver) -> Totals {
+    use rayon::prelude::*;
+    let nm = ice.num_materials();
+    let st = &ice.state;
+    let thermal = !st.energy.is_empty();
+    // [mass, px, py, pz, kinetic, total energy]
+    let block = |b: usize| -> [f64; 6] {
+        let lo = b * SUM_BLOCK_CELLS * nm;
+        let hi = (lo + SUM_BLOCK_CELLS * nm).min(st.mass.len());
+        let mut t = [0.0; 6];
+        for i in lo..hi {
+            let m = st.mass[i];
+            let p = &st.momentum[3 * i..3 * i + 3];
+            t[0] += m;
+            t[1] += p[0];
+            t[2] += p[1];
+            t[3] += p[2];
+            if m > 0.0 {
+                t[4] += 0.5 * (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) / m;
+            }
+            if thermal {
+                t[5] += st.energy[i];
+            }
+        }
+        t
+    };
+    let blocks = st.mass.len().div_ceil(SUM_BLOCK_CELLS * nm);
+    let sums: Vec<[f64; 6]> = (0..blocks).into_par_iter().map(block).collect();
+    let t = sums
+        .iter()
+        .fold([0.0; 6], |a, b| std::array::from_fn(|j| a[j] + b[j]));
+    Totals {
+        mass: t[0],
+        momentum: [t[1], t[2], t[3]],
+        kinetic_energy: t[4],
+        internal_energy: if thermal { t[5] - t[4] } else { 0.0 },
+    }
+}
+
 /// Totals of a simulation at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Totals {

@@ -37,6 +37,7 @@ pub mod conservation;
 pub mod error;
 pub mod lagrangian_to_cells;
 pub mod plate_wall_faces;
+mod retry_start;
 pub mod simulation;
 pub mod solid_face_flux;
 pub mod solid_in_equilibration;

@@ -35,6 +35,7 @@ use crate::lagrangian_to_cells::{
     vertex_sums_to_cells,
 };
 use crate::plate_wall_faces::plate_wall_faces;
+use crate::retry_start::RetryStart;
 use crate::solid_face_flux::{PointToCellRule, add_face_volume_fluxes};
 use crate::solid_in_equilibration::{
     SolidInEquilibration, mass_weighted_cell_mean, mean_stress_pressure,
@@ -311,7 +312,14 @@ impl SimulationBuilder {
             step_constraint_impulse: [0.0; 3],
             last: None,
             scratch: Scratch::default(),
+            retry_start: RetryStart::default(),
         };
+        // Without bodies, a retried step puts the Eulerian state back from the start the
+        // solver keeps (no copy of the state per step; `crate::retry_start`).
+        let bodies = !(sim.solids.is_empty() && sim.plates.is_empty());
+        if let Some(ice) = &mut sim.ice {
+            ice.keep_step_start(sim.numerics.time_step.max_retries > 0 && !bodies);
+        }
         sim.ledger = ConservationLedger::new(sim.totals());
         sim.boundary_impulse_recorded = sim.ice_boundary_impulse();
         sim.outflow_recorded = sim.ice_outflow();
@@ -372,6 +380,8 @@ pub struct Simulation {
     cap: Option<f64>,
     retries: usize,
     lagrangian: Vec<LagrangianMaterial>,
+    /// What the steps recorded; its `current` totals leave the barotropic fluids' stored
+    /// energy at 0 ([`Simulation::ledger`] fills them in).
     ledger: ConservationLedger,
     /// The Eulerian solver's accumulated boundary impulse when the ledger last recorded it.
     boundary_impulse_recorded: [f64; 3],
@@ -383,6 +393,8 @@ pub struct Simulation {
     share: VertexShare,
     /// Wall-clock seconds spent in each stage of the step (accepted and failed attempts).
     stage_seconds: StageSeconds,
+    /// Where a failed step's retries start from ([`crate::retry_start`]).
+    retry_start: RetryStart,
 }
 
 /// Wall-clock seconds per stage of the step, in the order the stages first ran.
@@ -406,15 +418,6 @@ impl StageSeconds {
         self.entries.iter().map(|e| e.1).sum()
     }
 }
-
-/// What a retried step starts again from: the Eulerian state with its boundary impulse, the
-/// solid points with their step counts, and the plate points (work arrays are rebuilt by the
-/// step, so they are not copied).
-type Snapshot = (
-    Option<(ice::IceState, [f64; 3], ice::BoundaryOutflow, f64)>,
-    Vec<(mpm::SolidPoints, usize)>,
-    Vec<mpm::plate_points::PlatePoints>,
-);
 
 /// The loop's own state besides the materials: what a restart restores with
 /// [`Simulation::restore_counters`] after putting back the Eulerian state, the points and the
@@ -467,9 +470,15 @@ impl Simulation {
         self.gravity
     }
 
-    /// The conservation ledger.
-    pub fn ledger(&self) -> &ConservationLedger {
-        &self.ledger
+    /// The conservation ledger, its current totals those of the state now.
+    ///
+    /// The step records what the ledger accumulates (mass, momentum and the sources); the
+    /// compression energy the barotropic fluids store is summed only here, when the ledger is
+    /// read, not at every step.
+    pub fn ledger(&self) -> ConservationLedger {
+        let mut l = self.ledger.clone();
+        l.current = self.totals();
+        l
     }
 
     /// Wall-clock time spent per stage so far (the time-step estimate, the Eulerian step, the
@@ -498,6 +507,10 @@ impl Simulation {
         self.retries = counters.retries;
         self.cap = counters.dt_cap;
         self.ledger = ledger;
+        if let Some(ice) = &mut self.ice {
+            ice.commit_step();
+        }
+        self.retry_start.invalidate();
         self.boundary_impulse_recorded = self
             .ice
             .as_ref()
@@ -538,30 +551,11 @@ impl Simulation {
     fn components(&self, stored_energy: bool) -> Vec<(String, Totals)> {
         let mut out = Vec::with_capacity(1 + self.solids.len() + self.plates.len());
         if let Some(ice) = &self.ice {
-            let nm = ice.num_materials();
-            let st = &ice.state;
-            let mut ke = 0.0;
-            for (i, &m) in st.mass.iter().enumerate() {
-                if m > 0.0 {
-                    let p = &st.momentum[3 * i..3 * i + 3];
-                    ke += 0.5 * (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) / m;
-                }
+            let mut e = crate::conservation::eulerian_totals(ice);
+            if stored_energy && ice.state.energy.is_empty() {
+                // barotropic fluids: the compression energy their EOS stores
+                e.internal_energy = crate::conservation::barotropic_fluid_energy(ice).energy;
             }
-            let e = Totals {
-                mass: (0..nm).map(|k| ice.total_mass(k)).sum(),
-                momentum: ice.total_momentum(),
-                kinetic_energy: ke,
-                internal_energy: if st.energy.is_empty() {
-                    // barotropic fluids: the compression energy their EOS stores
-                    if stored_energy {
-                        crate::conservation::barotropic_fluid_energy(ice).energy
-                    } else {
-                        0.0
-                    }
-                } else {
-                    ice.total_energy() - ke
-                },
-            };
             out.push(("fluids".to_string(), e));
         }
         for s in &self.solids {
@@ -649,38 +643,39 @@ impl Simulation {
         Ok(out)
     }
 
-    fn snapshot(&self) -> Snapshot {
-        (
-            self.ice.as_ref().map(|i| {
-                (
-                    i.state.clone(),
-                    i.boundary_impulse,
-                    i.boundary_outflow,
-                    i.energy_floor_added,
-                )
-            }),
-            self.solids
-                .iter()
-                .map(|s| (s.body.points.clone(), s.body.steps_taken()))
-                .collect(),
-            self.plates.iter().map(|p| p.body.points.clone()).collect(),
-        )
-    }
-
-    fn restore(&mut self, s: &Snapshot) {
-        if let (Some(ice), Some((state, impulse, outflow, floor))) = (self.ice.as_mut(), &s.0) {
-            ice.state.clone_from(state);
-            ice.boundary_impulse = *impulse;
-            ice.boundary_outflow = *outflow;
-            ice.energy_floor_added = *floor;
+    /// Back to the state before the failing step ([`crate::retry_start`]): the Eulerian
+    /// solver undoes its step in a scene without bodies; otherwise the copy is put back and
+    /// the steps accepted since it are taken again (then the state reached is copied).
+    ///
+    /// # Errors
+    /// When a step taken again fails (it did not before: the step would not be a function
+    /// of the state and `dt`).
+    fn back_to_step_start(&mut self) -> Result<(), CouplingError> {
+        if self.solids.is_empty() && self.plates.is_empty() {
+            if let Some(ice) = &mut self.ice {
+                ice.undo_step();
+            }
+            return Ok(());
         }
-        for (b, (points, steps)) in self.solids.iter_mut().zip(&s.1) {
-            b.body.points.clone_from(points);
-            b.body.set_steps_taken(*steps);
+        let mut start = std::mem::take(&mut self.retry_start);
+        let mut result = Ok(());
+        if let Some(steps) = start.put_back(self.ice.as_mut(), &mut self.solids, &mut self.plates) {
+            let replayed = !steps.is_empty();
+            for &dt in steps {
+                if let Err(e) = self.advance(dt) {
+                    result = Err(CouplingError::Setup(format!(
+                        "taking a step of {dt:e} s again from the retry copy failed, though it \
+                         succeeded before: {e}"
+                    )));
+                    break;
+                }
+            }
+            if result.is_ok() && replayed {
+                start.copy(self.ice.as_ref(), &self.solids, &self.plates);
+            }
         }
-        for (b, points) in self.plates.iter_mut().zip(&s.2) {
-            b.body.points.clone_from(points);
-        }
+        self.retry_start = start;
+        result
     }
 
     /// One accepted step towards `t_end`: the step from the stage limits, retried at smaller
@@ -692,7 +687,15 @@ impl Simulation {
     /// its state) once the retries are used up; the state is then the one before the step.
     pub fn step_towards(&mut self, t_end: f64) -> Result<&StepSummary, CouplingError> {
         let control = self.numerics.time_step;
-        let snapshot = (control.max_retries > 0).then(|| self.snapshot());
+        let copies = control.max_retries > 0 && !(self.solids.is_empty() && self.plates.is_empty());
+        if copies {
+            self.retry_start.refresh(
+                control.retry_copy_every,
+                self.ice.as_ref(),
+                &self.solids,
+                &self.plates,
+            );
+        }
         let mut attempts = 0;
         let mut cap = self.cap;
         loop {
@@ -714,43 +717,50 @@ impl Simulation {
             };
             let result = self.advance(choice.dt).and_then(|()| self.check_finite());
             match result {
-                Ok(()) => {
+                Ok(totals) => {
                     let stable = limits.iter().map(|l| l.dt).fold(control.dt_max, f64::min);
                     self.cap = control.relax(cap, choice.dt, stable);
-                    self.accept(choice, attempts, limits);
+                    if copies {
+                        self.retry_start.accepted(choice.dt);
+                    }
+                    self.accept(choice, attempts, limits, totals);
                     return Ok(self.last.as_ref().expect("set by accept"));
                 }
                 Err(e) => {
                     attempts += 1;
                     self.retries += 1;
                     tracing::warn!(step = self.steps, dt = choice.dt, "step failed: {e}");
-                    match &snapshot {
-                        Some(s) if attempts <= control.max_retries => {
-                            self.restore(s);
-                            cap = Some(choice.dt * control.retry_factor);
-                        }
-                        _ => {
-                            if let Some(s) = &snapshot {
-                                self.restore(s);
-                            }
-                            return Err(CouplingError::StepFailed {
-                                step: self.steps,
-                                time: self.time,
-                                attempts,
-                                dt: choice.dt,
-                                last: Box::new(e),
-                            });
-                        }
+                    if control.max_retries > 0 {
+                        self.back_to_step_start()?;
                     }
+                    if attempts > control.max_retries {
+                        return Err(CouplingError::StepFailed {
+                            step: self.steps,
+                            time: self.time,
+                            attempts,
+                            dt: choice.dt,
+                            last: Box::new(e),
+                        });
+                    }
+                    cap = Some(choice.dt * control.retry_factor);
                 }
             }
         }
     }
 
-    fn accept(&mut self, choice: TimeStepChoice, retries: usize, limits: Vec<StageLimit>) {
+    /// Books an accepted step that led to `totals` (without the barotropic stored energy).
+    fn accept(
+        &mut self,
+        choice: TimeStepChoice,
+        retries: usize,
+        limits: Vec<StageLimit>,
+        totals: Totals,
+    ) {
         self.time += choice.dt;
         self.steps += 1;
-        let totals = self.totals();
+        if let Some(ice) = &mut self.ice {
+            ice.commit_step();
+        }
         let total = self.ice_boundary_impulse();
         let step: [f64; 3] = std::array::from_fn(|a| total[a] - self.boundary_impulse_recorded[a]);
         self.boundary_impulse_recorded = total;
@@ -1173,9 +1183,12 @@ impl Simulation {
     }
 
     /// Finds the first non-finite cell or point value and names it with its state.
-    fn check_finite(&self) -> Result<(), CouplingError> {
-        if self.components(false).iter().all(|(_, t)| t.is_finite()) {
-            return Ok(());
+    /// The totals after a step without the barotropic fluids' stored energy, when they and
+    /// the state are finite; otherwise an error naming the first cell or point that is not.
+    fn check_finite(&self) -> Result<Totals, CouplingError> {
+        let parts = self.components(false);
+        if parts.iter().all(|(_, t)| t.is_finite()) {
+            return Ok(parts.iter().fold(Totals::default(), |t, (_, c)| t.plus(c)));
         }
         if let Some(ice) = &self.ice {
             let nm = ice.num_materials();
@@ -1670,4 +1683,58 @@ fn describe_ice_limit(ice: &IceSolver, lagrangian: &[LagrangianMaterial]) -> Str
         ));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use constitutive::{Eos, IdealGas};
+    use grid::BoundaryKind;
+    use ice::{CellInit, FluidMaterial, IceConfig, IceSolver, MaterialInit};
+
+    /// A 1D tube of air with a pressure step, through the coupling with retries on.
+    fn tube() -> Simulation {
+        let grid = Grid::new([0.0; 3], [1.0, 0.01, 0.01], [50, 1, 1]).unwrap();
+        let b = Boundaries::uniform(BoundaryKind::Wall);
+        let air = Eos::IdealGas(IdealGas::air_isentrope(1.2, 101325.0));
+        let config = IceConfig {
+            thermal: false,
+            ..IceConfig::default()
+        };
+        let mut ice =
+            IceSolver::new(&grid, b, vec![FluidMaterial::new("air", air)], config).unwrap();
+        ice.initialize(|x| CellInit {
+            pressure: if x[0] < 0.5 { 2e5 } else { 1e5 },
+            materials: vec![MaterialInit {
+                volume_fraction: 1.0,
+                density: 0.0,
+                velocity: [0.0; 3],
+            }],
+        })
+        .unwrap();
+        SimulationBuilder::new(grid, b).ice(ice).build().unwrap()
+    }
+
+    #[test]
+    fn a_retry_that_fails_before_the_eulerian_step_leaves_the_accepted_step_alone() {
+        let mut sim = tube();
+        for _ in 0..3 {
+            sim.step_towards(1.0).unwrap();
+        }
+        let accepted = sim.ice.as_ref().unwrap().state.clone();
+        // what a retry does when the attempt failed before the Eulerian step began
+        sim.back_to_step_start().unwrap();
+        assert_eq!(sim.ice.as_ref().unwrap().state, accepted);
+    }
+
+    #[test]
+    fn a_retry_after_the_eulerian_step_puts_the_start_back() {
+        let mut sim = tube();
+        sim.step_towards(1.0).unwrap();
+        let start = sim.ice.as_ref().unwrap().state.clone();
+        sim.advance(1e-6).unwrap();
+        assert_ne!(sim.ice.as_ref().unwrap().state, start);
+        sim.back_to_step_start().unwrap();
+        assert_eq!(sim.ice.as_ref().unwrap().state, start);
+    }
 }

@@ -26,10 +26,15 @@ pub struct TimeStepControl {
     pub dt_min: f64,
     /// Factor by which a failed step is shrunk before it is retried.
     pub retry_factor: f64,
-    /// Retries of one step before the run stops (0: no retries and no snapshot per step).
+    /// Retries of one step before the run stops (0: no retries and nothing kept for them).
     pub max_retries: usize,
     /// Largest growth of the step from one step to the next after a retry.
     pub growth: f64,
+    /// With material points or plates: accepted steps between the copies of the state that
+    /// a failed step's retries start from (a failure puts the copy back and takes the steps
+    /// since again, which reproduces the state before it exactly). A scene of Eulerian
+    /// materials alone copies nothing.
+    pub retry_copy_every: usize,
 }
 
 impl Default for TimeStepControl {
@@ -40,6 +45,7 @@ impl Default for TimeStepControl {
             retry_factor: 0.5,
             max_retries: 4,
             growth: 1.2,
+            retry_copy_every: 32,
         }
     }
 }
@@ -71,6 +77,9 @@ impl TimeStepControl {
         }
         if !(self.growth >= 1.0 && self.growth.is_finite()) {
             return bad("growth must be >= 1");
+        }
+        if self.retry_copy_every == 0 {
+            return bad("retry_copy_every must be >= 1");
         }
         Ok(())
     }

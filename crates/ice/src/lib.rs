@@ -39,6 +39,7 @@ pub mod implicit_pressure;
 pub mod layout;
 pub mod momentum_exchange;
 pub mod solver;
+mod step_start;
 
 pub use config::{
     AdvectionOrder, Cavitation, Geometry, IceConfig, MomentumExchange, PressureFormulation,

@@ -36,6 +36,7 @@ use crate::error::{IceError, MaterialCellState};
 use crate::implicit_pressure::{PressureSystem, solve_pressure_system};
 use crate::layout::Layout;
 use crate::momentum_exchange::{exchange_face_with_slip, exchange_velocities, exchange_with_slip};
+use crate::step_start::StepStart;
 use constitutive::Eos;
 use grid::{Boundaries, Grid};
 use rayon::prelude::*;
@@ -85,7 +86,7 @@ pub struct CellInit {
 }
 
 /// The conserved Eulerian state.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct IceState {
     /// Simulated time.
     pub time: f64,
@@ -101,6 +102,31 @@ pub struct IceState {
     pub pressure: Vec<f64>,
     /// Void (cavitation) volume fraction from the last equilibration.
     pub void_fraction: Vec<f64>,
+}
+
+/// Field by field, so that `clone_from` reuses the arrays' memory.
+impl Clone for IceState {
+    fn clone(&self) -> Self {
+        IceState {
+            time: self.time,
+            mass: self.mass.clone(),
+            momentum: self.momentum.clone(),
+            volume: self.volume.clone(),
+            energy: self.energy.clone(),
+            pressure: self.pressure.clone(),
+            void_fraction: self.void_fraction.clone(),
+        }
+    }
+
+    fn clone_from(&mut self, o: &Self) {
+        self.time = o.time;
+        self.mass.clone_from(&o.mass);
+        self.momentum.clone_from(&o.momentum);
+        self.volume.clone_from(&o.volume);
+        self.energy.clone_from(&o.energy);
+        self.pressure.clone_from(&o.pressure);
+        self.void_fraction.clone_from(&o.void_fraction);
+    }
 }
 
 /// What a step reports.
@@ -203,6 +229,7 @@ pub struct IceSolver {
     /// see [`IceSolver::step_eulerian`]'s advection; a named source of the energy ledger.
     pub energy_floor_added: f64,
     scratch: Scratch,
+    step_start: StepStart,
 }
 
 /// What has left the domain through its open faces (Cartesian geometry), accumulated over
@@ -308,6 +335,7 @@ impl IceSolver {
             boundary_outflow: BoundaryOutflow::default(),
             energy_floor_added: 0.0,
             scratch: Scratch::default(),
+            step_start: StepStart::default(),
         })
     }
 
@@ -1011,6 +1039,12 @@ impl IceSolver {
             )));
         }
         let _span = tracing::trace_span!("ice_step", dt).entered();
+        self.step_start.begin(
+            self.state.time,
+            self.boundary_impulse,
+            self.boundary_outflow,
+            self.energy_floor_added,
+        );
         let changed = self.prepare(solids)?;
         let reuse = self.scratch.eq_valid
             && !changed
@@ -1088,9 +1122,45 @@ impl IceSolver {
         }
         self.advect(dt)?;
         std::mem::swap(&mut self.state.pressure, &mut self.scratch.p_new);
-        self.state.void_fraction.copy_from_slice(&self.scratch.void);
+        self.step_start.pressure_swapped();
+        self.step_start
+            .set_void_fraction(&mut self.state, &self.scratch.void);
         self.state.time += dt;
         Ok(())
+    }
+
+    /// Whether each step keeps the state it started from, so that [`IceSolver::undo_step`]
+    /// can put it back. Nothing is copied (the advection writes the new state into a second
+    /// set of arrays and swaps them in); the cost is the memory of a second state. Off by
+    /// default.
+    pub fn keep_step_start(&mut self, keep: bool) {
+        self.step_start.keep = keep;
+        self.step_start.commit();
+    }
+
+    /// Puts back the state, boundary impulse, outflow and energy floor from before the step
+    /// begun last ([`IceSolver::step`] or [`IceSolver::step_to_advection`]), whether it failed
+    /// part way or completed, when the start is kept ([`IceSolver::keep_step_start`]) and no
+    /// [`IceSolver::commit_step`] came after it. Returns whether it did.
+    pub fn undo_step(&mut self) -> bool {
+        let Some((impulse, outflow, floor)) = self
+            .step_start
+            .undo(&mut self.state, &mut self.scratch.p_new)
+        else {
+            return false;
+        };
+        self.boundary_impulse = impulse;
+        self.boundary_outflow = outflow;
+        self.energy_floor_added = floor;
+        self.scratch.pending_dt = None;
+        self.scratch.eq_valid = false;
+        true
+    }
+
+    /// Accepts the step begun last: [`IceSolver::undo_step`] has nothing to undo until the
+    /// next step begins.
+    pub fn commit_step(&mut self) {
+        self.step_start.commit();
     }
 
     /// Face velocities per material (METHOD 5a.2) and the face volume fluxes.
@@ -2159,6 +2229,9 @@ impl IceSolver {
                 }
             }
         }
+        // Every entry of the conserved arrays is written below from the Lagrangian-phase
+        // values; a kept step start takes the old arrays (`step_start`).
+        self.step_start.swap_out_arrays(st, thermal);
         let energy_chunk = if thermal { nm } else { 1 };
         let mut dummy = Vec::new();
         let energy: &mut Vec<f64> = if thermal { &mut st.energy } else { &mut dummy };

@@ -185,7 +185,7 @@ impl Layers {
 }
 
 /// The points of one plate.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct PlatePoints {
     /// Through-thickness layers (shared by every point of the plate).
     pub layers: Layers,
@@ -212,6 +212,42 @@ pub struct PlatePoints {
     pub failed: Vec<bool>,
     /// Stress power integrated over the step (strain energy plus dissipation).
     pub internal_energy: Vec<f64>,
+}
+
+/// Field by field, so that `clone_from` reuses the arrays' memory (a retried step's
+/// snapshot is taken every step).
+impl Clone for PlatePoints {
+    fn clone(&self) -> Self {
+        PlatePoints {
+            layers: self.layers.clone(),
+            mass: self.mass.clone(),
+            area: self.area.clone(),
+            thickness: self.thickness.clone(),
+            position: self.position.clone(),
+            velocity: self.velocity.clone(),
+            normal: self.normal.clone(),
+            rotation_rate: self.rotation_rate.clone(),
+            stress: self.stress.clone(),
+            history: self.history.clone(),
+            failed: self.failed.clone(),
+            internal_energy: self.internal_energy.clone(),
+        }
+    }
+
+    fn clone_from(&mut self, o: &Self) {
+        self.layers.clone_from(&o.layers);
+        self.mass.clone_from(&o.mass);
+        self.area.clone_from(&o.area);
+        self.thickness.clone_from(&o.thickness);
+        self.position.clone_from(&o.position);
+        self.velocity.clone_from(&o.velocity);
+        self.normal.clone_from(&o.normal);
+        self.rotation_rate.clone_from(&o.rotation_rate);
+        self.stress.clone_from(&o.stress);
+        self.history.clone_from(&o.history);
+        self.failed.clone_from(&o.failed);
+        self.internal_energy.clone_from(&o.internal_energy);
+    }
 }
 
 impl PlatePoints {
@@ -323,6 +359,28 @@ impl PlatePoints {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn clone_from_copies_every_field() {
+        let mut a = PlatePoints::new(Layers::new(LayerPlacement::Lobatto, 3).unwrap());
+        for i in 0..3 {
+            let x = i as f64;
+            a.push(
+                7800.0,
+                1e-4,
+                1e-3,
+                [x, 0.0, 0.0],
+                [0.0, x, 0.0],
+                [0.0, 0.0, 1.0],
+            )
+            .unwrap();
+        }
+        a.failed[1] = true;
+        let mut b = PlatePoints::new(Layers::new(LayerPlacement::Gauss, 5).unwrap());
+        b.clone_from(&a);
+        assert_eq!(a, b);
+        assert_eq!(a, a.clone());
+    }
 
     #[test]
     fn layer_rules_integrate_polynomials_through_the_thickness() {

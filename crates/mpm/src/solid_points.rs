@@ -7,7 +7,7 @@ use crate::shape_functions::Lattice;
 use crate::tensor3::{IDENTITY, Mat3, Sym3, Vec3};
 
 /// The points of one solid body.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Default, PartialEq)]
 pub struct SolidPoints {
     /// Mass `m_p`.
     pub mass: Vec<f64>,
@@ -26,6 +26,35 @@ pub struct SolidPoints {
     /// Internal (strain) energy stored or dissipated in the point, integrated from the
     /// stress power `V sigma : d`.
     pub internal_energy: Vec<f64>,
+}
+
+/// Field by field, so that `clone_from` reuses the arrays' memory (a retried step's
+/// snapshot is taken every step).
+impl Clone for SolidPoints {
+    fn clone(&self) -> Self {
+        SolidPoints {
+            mass: self.mass.clone(),
+            volume: self.volume.clone(),
+            position: self.position.clone(),
+            velocity: self.velocity.clone(),
+            stress: self.stress.clone(),
+            deformation_gradient: self.deformation_gradient.clone(),
+            history: self.history.clone(),
+            internal_energy: self.internal_energy.clone(),
+        }
+    }
+
+    fn clone_from(&mut self, o: &Self) {
+        self.mass.clone_from(&o.mass);
+        self.volume.clone_from(&o.volume);
+        self.position.clone_from(&o.position);
+        self.velocity.clone_from(&o.velocity);
+        self.stress.clone_from(&o.stress);
+        self.deformation_gradient
+            .clone_from(&o.deformation_gradient);
+        self.history.clone_from(&o.history);
+        self.internal_energy.clone_from(&o.internal_energy);
+    }
 }
 
 impl SolidPoints {
@@ -230,4 +259,24 @@ struct PointRecord {
     deformation_gradient: Mat3,
     history: PointHistory,
     internal_energy: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clone_from_copies_every_field() {
+        let mut a = SolidPoints::new();
+        for i in 0..3 {
+            let x = i as f64;
+            a.push(1.0 + x, 1e-3, [x, 0.0, 0.0], [0.0, x, 0.0]).unwrap();
+        }
+        a.stress[2][0] = 5.0;
+        a.internal_energy[1] = 2.0;
+        let mut b = SolidPoints::new();
+        b.clone_from(&a);
+        assert_eq!(a, b);
+        assert_eq!(a, a.clone());
+    }
 }
