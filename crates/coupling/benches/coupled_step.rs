@@ -100,7 +100,8 @@ fn bench(c: &mut Criterion) {
 }
 
 /// A 20^3-cell copper block (J2 plasticity, 2^3 points per cell) centred in `grid`, under a
-/// uniaxial compression at 1000 /s.
+/// uniaxial compression at 10 /s (slow enough that the thousands of steps a benchmark takes
+/// leave the block nearly as it was: each benchmark starts from the same state).
 fn compressed_copper_block(grid: &Grid) -> mpm::SolidBody<constitutive::SolidModel> {
     use mpm::shape_functions::Lattice;
     use mpm::{DomainFaces, SolidBody, SolidPoints, SolidSettings, VertexConstraints};
@@ -113,7 +114,7 @@ fn compressed_copper_block(grid: &Grid) -> mpm::SolidBody<constitutive::SolidMod
         [2, 2, 2],
         8930.0,
         |_| true,
-        |x| [-1e3 * (x[0] - 0.15), 0.0, 0.0],
+        |x| [-10.0 * (x[0] - 0.15), 0.0, 0.0],
     )
     .unwrap();
     assert_eq!(pts.len(), 64_000);

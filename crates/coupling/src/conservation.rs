@@ -129,6 +129,46 @@ pub fn eulerian_totals(ice: &ice::IceSolver) -> Totals {
     }
 }
 
+/// Points per block of the sums in [`solid_totals`].
+const SUM_BLOCK_POINTS: usize = 4096;
+
+/// Mass, momentum, kinetic energy and internal (strain) energy of a solid's points, in one
+/// pass: blocks of a fixed number of points summed in parallel and the block sums added in
+/// order (the same bits for any number of threads).
+pub fn solid_totals(points: &mpm::SolidPoints) -> Totals {
+    use rayon::prelude::*;
+    let n = points.len();
+    // [mass, px, py, pz, kinetic, internal]
+    let block = |b: usize| -> [f64; 6] {
+        let lo = b * SUM_BLOCK_POINTS;
+        let hi = (lo + SUM_BLOCK_POINTS).min(n);
+        let mut t = [0.0; 6];
+        for p in lo..hi {
+            let (m, u) = (points.mass[p], points.velocity[p]);
+            t[0] += m;
+            t[1] += m * u[0];
+            t[2] += m * u[1];
+            t[3] += m * u[2];
+            t[4] += 0.5 * m * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+            t[5] += points.internal_energy[p];
+        }
+        t
+    };
+    let sums: Vec<[f64; 6]> = (0..n.div_ceil(SUM_BLOCK_POINTS))
+        .into_par_iter()
+        .map(block)
+        .collect();
+    let t = sums
+        .iter()
+        .fold([0.0; 6], |a, b| std::array::from_fn(|j| a[j] + b[j]));
+    Totals {
+        mass: t[0],
+        momentum: [t[1], t[2], t[3]],
+        kinetic_energy: t[4],
+        internal_energy: t[5],
+    }
+}
+
 /// Totals of a simulation at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Totals {

@@ -559,15 +559,9 @@ impl Simulation {
             out.push(("fluids".to_string(), e));
         }
         for s in &self.solids {
-            let p = &s.body.points;
             out.push((
                 s.name.clone(),
-                Totals {
-                    mass: p.total_mass(),
-                    momentum: p.momentum(),
-                    kinetic_energy: p.kinetic_energy(),
-                    internal_energy: p.strain_energy(),
-                },
+                crate::conservation::solid_totals(&s.body.points),
             ));
         }
         for q in &self.plates {

@@ -45,7 +45,7 @@ impl Default for TimeStepControl {
             retry_factor: 0.5,
             max_retries: 4,
             growth: 1.2,
-            retry_copy_every: 32,
+            retry_copy_every: 64,
         }
     }
 }
