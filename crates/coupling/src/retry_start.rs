@@ -10,6 +10,9 @@
 //!   function of the state and `dt` alone (the same property that makes a restart continue
 //!   bit for bit), so this reproduces the state before the failed step exactly. The state
 //!   reached is then copied, so the next retry of the same step need not replay again.
+//!   (The cell views of the Lagrangian materials, which the Eulerian stage's time-step limit
+//!   reads, are then those of the step taken again rather than the failed attempt's; the
+//!   retried step is the same either way unless that limit falls below the retry's cap.)
 //!
 //! [`TimeStepControl::retry_copy_every`]: crate::TimeStepControl::retry_copy_every
 

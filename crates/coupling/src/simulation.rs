@@ -95,8 +95,9 @@ pub struct Numerics {
     /// 9.4e3 J). The vertex way pairs them (MPM's own discrete work identity). It does not
     /// share the force on a vertex that a body barely reaches with the fluid of its cells
     /// (the exchange acts on cell means): the lone points at the rim of a projectile one cell
-    /// in radius (the finer wing-tank preset) ring with pure FLIP from 0.3 ms, and that
-    /// preset sets a 5% PIC share.
+    /// in radius (the finer wing-tank preset) ring with pure FLIP from 0.3 ms, and again with
+    /// a 5% PIC share once the crushed projectile lies on the domain's floor; that preset
+    /// sets a 20% PIC share.
     pub solid_force_at_vertices: bool,
 }
 
