@@ -1077,14 +1077,23 @@ impl Simulation {
                 s.body
                     .set_velocity_change(&sc.dv)
                     .map_err(|e| mpm_error(&s.name, e))?;
-                // what the vertex constraints (symmetry planes, walls, fixed faces) took
+                // what the vertex constraints (symmetry planes, walls, fixed faces) took: from
+                // the change over the step, and through the PIC share from the start-of-step
+                // velocity, which they set too (`start_constraint_impulse`)
                 let f = &s.body.field;
+                let pic = 1.0 - s.body.settings.flip_fraction;
                 for v in 0..f.len() {
-                    let m = f.sums[v].mass;
-                    if m > 0.0 {
+                    let sv = &f.sums[v];
+                    if sv.mass > 0.0 {
                         for a in 0..3 {
-                            self.step_constraint_impulse[a] +=
-                                m * (f.velocity_new[v][a] - f.velocity[v][a] - sc.dv[v][a]);
+                            self.step_constraint_impulse[a] += sv.mass
+                                * (f.velocity_new[v][a] - f.velocity[v][a] - sc.dv[v][a])
+                                + start_constraint_impulse(
+                                    pic,
+                                    sv.mass,
+                                    f.velocity[v][a],
+                                    sv.momentum[a],
+                                );
                         }
                     }
                 }
@@ -1110,15 +1119,23 @@ impl Simulation {
                     }
                 }
                 p.body.constraints.apply_velocity(&mut f.velocity_new);
-                // what the vertex constraints took, against the unconstrained update
+                // what the vertex constraints took, against the unconstrained update (and
+                // through the PIC share from the start-of-step velocity)
                 let f = &p.body.field;
+                let pic = 1.0 - p.body.settings.flip_fraction;
                 for v in 0..f.sums.len() {
                     let sv = &f.sums[v];
                     if sv.mass > 0.0 {
                         for a in 0..3 {
                             let free = f.velocity[v][a] + dt * sv.force[a] / sv.mass + sc.dv[v][a];
-                            self.step_constraint_impulse[a] +=
-                                sv.mass * (f.velocity_new[v][a] - free);
+                            self.step_constraint_impulse[a] += sv.mass
+                                * (f.velocity_new[v][a] - free)
+                                + start_constraint_impulse(
+                                    pic,
+                                    sv.mass,
+                                    f.velocity[v][a],
+                                    sv.momentum[a],
+                                );
                         }
                     }
                 }
@@ -1678,6 +1695,21 @@ fn describe_ice_limit(ice: &IceSolver, lagrangian: &[LagrangianMaterial]) -> Str
         ));
     }
     out
+}
+
+/// The impulse the vertex constraints give a body's points through the PIC share `pic` of
+/// their velocity update, at one vertex and axis. The points' new momentum is
+/// `P + sum_v m_v du_v + pic sum_v (m_v u_v - p_v)`: the PIC share interpolates the
+/// end-of-step vertex velocity `u_v + du_v`, whose start-of-step part `u_v` is the vertex
+/// momentum `p_v / m_v` after the constraints have set it, so `m_v u_v - p_v` is what they
+/// took from the start (zero away from constrained vertices).
+#[inline]
+fn start_constraint_impulse(pic: f64, mass: f64, start_velocity: f64, momentum: f64) -> f64 {
+    if pic == 0.0 {
+        0.0
+    } else {
+        pic * (mass * start_velocity - momentum)
+    }
 }
 
 #[cfg(test)]
