@@ -5,7 +5,9 @@
 //! - it reaches its end time with every cell and point finite (the loop's own check stops a
 //!   run at the first non-finite value, and the deep pressure gauge is read every step);
 //! - total mass (fluids, projectile, plates) is conserved to round-off: relative change below
-//!   1e-12 (the transfers and the advection move mass, they never make or lose it);
+//!   1e-12 (the transfers and the advection move mass, they never make or lose it); total
+//!   momentum balances its sources (the walls' and symmetry planes' impulse on the fluids and
+//!   on the bodies' vertices) to 1e-9 of the projectile's initial momentum;
 //! - the projectile perforates the top panel: the top-panel points around the entry (within
 //!   two projectile radii of the shot line) have failed and the projectile's nose has passed
 //!   the panel's mid-surface (fast version), or is more than two radii below it with every
@@ -73,6 +75,10 @@ struct Outcome {
     /// then, even where earlier dissipation keeps the imbalance below zero.
     max_energy_rise: f64,
     initial_energy: f64,
+    /// The ledger's momentum imbalance at the end (largest component) and the initial
+    /// momentum's magnitude (kg m/s).
+    momentum_imbalance: f64,
+    initial_momentum: f64,
 }
 
 fn run_wing_tank(file: &str, end_time: f64) -> Outcome {
@@ -112,8 +118,9 @@ fn run_wing_tank(file: &str, end_time: f64) -> Outcome {
             Some(e) => e.1 += 1,
             None => limited.push((s.limited_by.clone(), 1)),
         }
-        let imbalance = sim.ledger().energy_imbalance();
-        max_energy_created = max_energy_created.max(sim.ledger().energy_created());
+        let ledger = sim.ledger();
+        let imbalance = ledger.energy_imbalance();
+        max_energy_created = max_energy_created.max(ledger.energy_created());
         lowest_imbalance = lowest_imbalance.min(imbalance);
         max_energy_rise = max_energy_rise.max(imbalance - lowest_imbalance);
         let p = sim.ice.as_ref().unwrap().pressure(gauge);
@@ -157,6 +164,17 @@ fn run_wing_tank(file: &str, end_time: f64) -> Outcome {
         max_energy_created,
         max_energy_rise,
         initial_energy: l0.initial.energy(),
+        momentum_imbalance: l0
+            .momentum_imbalance()
+            .iter()
+            .fold(0.0, |m: f64, x| m.max(x.abs())),
+        initial_momentum: l0
+            .initial
+            .momentum
+            .iter()
+            .map(|x| x * x)
+            .sum::<f64>()
+            .sqrt(),
     }
 }
 
@@ -220,7 +238,16 @@ fn check(file: &str, name: &str, end_time: f64, checks: Checks) {
         t_sound,
         o.bottom_displacement * 1e3
     );
+    println!(
+        "verify: wing tank {name}: momentum imbalance {:.2e} kg m/s of the initial {:.3e} \
+         (tolerance 1e-9 of it)",
+        o.momentum_imbalance, o.initial_momentum
+    );
     assert!(o.mass_change < 1e-12, "{o:?}");
+    assert!(
+        o.momentum_imbalance < 1e-9 * o.initial_momentum,
+        "momentum not balanced: {o:?}"
+    );
     assert!(
         o.max_energy_created < 1e-3 * o.initial_energy,
         "energy created: {o:?}"
