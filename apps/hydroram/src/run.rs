@@ -426,6 +426,13 @@ pub fn run(
             .fold(end, f64::min);
         let summary = match sim.step_towards(target) {
             Ok(st) => st.clone(),
+            Err(e @ coupling::CouplingError::RetryReplay { .. }) => {
+                // the state is not one the run passed through: the last checkpoint stays
+                return Err(format!(
+                    "{e}; the last checkpoint ({}) is left as it was",
+                    ckpt_path.display()
+                ));
+            }
             Err(e) => {
                 let saved =
                     restart::write(sim, &progress(probe_rows, &fields, checkpoints), &ckpt_path)

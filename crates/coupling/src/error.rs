@@ -75,4 +75,16 @@ pub enum CouplingError {
     /// The checkpoint hook failed.
     #[error("checkpoint: {0}")]
     Checkpoint(String),
+    /// Putting a failed step's start back failed: a step taken again from the retry copy
+    /// ([`crate::TimeStepControl::retry_copy_every`]) failed though it had succeeded. The
+    /// state is then not one the run passed through, so no checkpoint is written of it.
+    #[error(
+        "taking a step of {dt:e} s again from the retry copy failed, though it succeeded before: {last}"
+    )]
+    RetryReplay {
+        /// The step taken again.
+        dt: f64,
+        /// Its failure.
+        last: Box<CouplingError>,
+    },
 }

@@ -643,8 +643,8 @@ impl Simulation {
     /// the steps accepted since it are taken again (then the state reached is copied).
     ///
     /// # Errors
-    /// When a step taken again fails (it did not before: the step would not be a function
-    /// of the state and `dt`).
+    /// [`CouplingError::RetryReplay`] when a step taken again fails (it did not before: the
+    /// step would not be a function of the state and `dt`).
     fn back_to_step_start(&mut self) -> Result<(), CouplingError> {
         if self.solids.is_empty() && self.plates.is_empty() {
             if let Some(ice) = &mut self.ice {
@@ -658,10 +658,10 @@ impl Simulation {
             let replayed = !steps.is_empty();
             for &dt in steps {
                 if let Err(e) = self.advance(dt) {
-                    result = Err(CouplingError::Setup(format!(
-                        "taking a step of {dt:e} s again from the retry copy failed, though it \
-                         succeeded before: {e}"
-                    )));
+                    result = Err(CouplingError::RetryReplay {
+                        dt,
+                        last: Box::new(e),
+                    });
                     break;
                 }
             }
@@ -799,7 +799,11 @@ impl Simulation {
         let mut n = 0;
         while self.time < t_end * (1.0 - 1e-12) {
             if let Err(e) = self.step_towards(t_end) {
-                checkpoint(CheckpointReason::Failure, self).map_err(CouplingError::Checkpoint)?;
+                // (after a failed replay the state is not one the run passed through)
+                if !matches!(e, CouplingError::RetryReplay { .. }) {
+                    checkpoint(CheckpointReason::Failure, self)
+                        .map_err(CouplingError::Checkpoint)?;
+                }
                 return Err(e);
             }
             n += 1;
