@@ -363,6 +363,11 @@ pub enum CheckpointReason {
 }
 
 /// The assembled simulation.
+///
+/// The materials are public for reading. A state changed from outside between steps (other
+/// than by a restart, which ends with [`Simulation::restore_counters`]) must be announced
+/// with [`Simulation::state_replaced`]: a failed step's retries start from a copy of an
+/// earlier state ([`crate::retry_start`]).
 #[derive(Debug, Clone)]
 pub struct Simulation {
     grid: Grid,
@@ -508,10 +513,7 @@ impl Simulation {
         self.retries = counters.retries;
         self.cap = counters.dt_cap;
         self.ledger = ledger;
-        if let Some(ice) = &mut self.ice {
-            ice.commit_step();
-        }
-        self.retry_start.invalidate();
+        self.state_replaced();
         self.boundary_impulse_recorded = self
             .ice
             .as_ref()
@@ -519,6 +521,16 @@ impl Simulation {
             .unwrap_or_default();
         self.outflow_recorded = self.ice_outflow();
         self.last = None;
+    }
+
+    /// Announces that the materials' state was changed from outside since the last step:
+    /// the copy a failed step's retries would start from is dropped (the next step takes a
+    /// new one).
+    pub fn state_replaced(&mut self) {
+        if let Some(ice) = &mut self.ice {
+            ice.commit_step();
+        }
+        self.retry_start.invalidate();
     }
 
     /// The last accepted step.
@@ -682,7 +694,14 @@ impl Simulation {
     /// its state) once the retries are used up; the state is then the one before the step.
     pub fn step_towards(&mut self, t_end: f64) -> Result<&StepSummary, CouplingError> {
         let control = self.numerics.time_step;
-        let copies = control.max_retries > 0 && !(self.solids.is_empty() && self.plates.is_empty());
+        let bodies = !(self.solids.is_empty() && self.plates.is_empty());
+        let copies = control.max_retries > 0 && bodies;
+        if control.max_retries > 0 && !bodies {
+            // (also when the Eulerian solver was replaced from outside since the last step)
+            if let Some(ice) = &mut self.ice {
+                ice.keep_step_start(true);
+            }
+        }
         if copies {
             self.retry_start.refresh(
                 control.retry_copy_every,

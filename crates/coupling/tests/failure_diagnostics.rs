@@ -171,3 +171,32 @@ fn retries_from_a_copy_some_steps_back_give_the_numbers_of_a_copy_every_step() {
         );
     }
 }
+
+#[test]
+fn a_state_changed_from_outside_and_announced_is_where_the_retries_start() {
+    // the points are given a sideways push between steps 3 and 4; the later retries must
+    // start from the pushed state, as they do with a copy every step
+    let run = |every: usize| {
+        let mut sim = block_in_air(12, every);
+        for _ in 0..3 {
+            sim.step_towards(1.0).unwrap();
+        }
+        for u in sim.solids[0].body.points.velocity.iter_mut() {
+            u[1] += 1.0;
+        }
+        sim.state_replaced();
+        let mut states = Vec::new();
+        while sim.step_towards(1.0).is_ok() {
+            states.push(sim.solids[0].body.points.clone());
+        }
+        (states, sim.retries())
+    };
+    let (every_step, retries) = run(1);
+    let (every_64, retries_64) = run(64);
+    assert!(retries > 3, "{retries}");
+    assert_eq!(retries_64, retries);
+    assert!(
+        every_64 == every_step,
+        "the retries started from a stale copy"
+    );
+}
