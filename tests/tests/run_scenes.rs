@@ -379,6 +379,24 @@ fn clamped_and_simply_supported_plates_sag_in_the_ratio_of_kirchhoff_plate_theor
         let (code, out, err) = run(&l, &dir);
         assert_eq!(code, hydroram::EXIT_OK, "stdout:\n{out}\nstderr:\n{err}");
         assert!(out.contains("step: LagrangianOnly"), "{out}");
+        // the supports' impulse is booked: the momentum balances gravity's and theirs
+        let line = out
+            .lines()
+            .find(|l| l.trim_start().starts_with("momentum ["))
+            .unwrap_or_else(|| panic!("no momentum line: {out}"));
+        let three = |after: &str| -> Vec<f64> {
+            let i = line.find(after).unwrap_or_else(|| panic!("{line}")) + after.len();
+            let j = i + line[i..].find(']').unwrap();
+            line[i..j]
+                .split(',')
+                .map(|x| x.trim().parse().unwrap())
+                .collect()
+        };
+        let (gravity, imbalance) = (three("gravity impulse ["), three("; imbalance ["));
+        let scale = gravity.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        let worst = imbalance.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        println!("{kind} plate: momentum imbalance {worst:.1e} of gravity's impulse {scale:.3e}");
+        assert!(scale > 0.0 && worst < 1e-9 * scale, "{line}");
         peaks.push(peak_centre_deflection(&dir));
         let _ = std::fs::remove_dir_all(&dir);
     }

@@ -224,7 +224,8 @@ pub struct ConservationLedger {
     /// `-sum dt A p_f n` over boundary faces.
     pub boundary_impulse: [f64; 3],
     /// Momentum the vertex constraints of solids and plates (symmetry planes, walls, fixed
-    /// and clamped faces) gave them, `sum m_v (u_constrained - u_free)` (coupled steps).
+    /// and clamped faces) gave them ([`crate::constraint_impulse`]; every step but those of
+    /// several solids in contact, whose constraints are not booked).
     pub constraint_impulse: [f64; 3],
     /// What left through the open faces (negative: came in).
     pub outflow: ice::BoundaryOutflow,

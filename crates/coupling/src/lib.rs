@@ -34,6 +34,7 @@
 
 pub mod cells_to_points;
 pub mod conservation;
+pub mod constraint_impulse;
 pub mod error;
 pub mod lagrangian_to_cells;
 pub mod plate_wall_faces;

@@ -29,6 +29,7 @@ use tracing::info_span;
 
 use crate::cells_to_points::cell_change_to_vertices;
 use crate::conservation::{ConservationLedger, Totals};
+use crate::constraint_impulse;
 use crate::error::CouplingError;
 use crate::lagrangian_to_cells::{
     CellSums, VertexShare, deposit_point_domains_to_cells, interpolate_vertex_scalar_to_points,
@@ -860,16 +861,36 @@ impl Simulation {
                     mpm::contact::step_in_contact(&mut bodies, dt, g)
                         .map_err(|e| mpm_error(&format!("one of '{names}' in contact"), e))?;
                 } else {
+                    // `SolidBody::step` phase by phase, to book what the constraints took
                     for s in &mut self.solids {
                         let _s = info_span!("mpm solid step").entered();
-                        s.body.step(dt, g).map_err(|e| mpm_error(&s.name, e))?;
+                        let err = |e| mpm_error(&s.name, e);
+                        s.body.project_to_vertices(dt, None).map_err(err)?;
+                        s.body.advance_vertices(dt, g);
+                        constraint_impulse::solid_alone(
+                            &s.body,
+                            dt,
+                            g,
+                            &mut self.step_constraint_impulse,
+                        );
+                        s.body.interpolate_to_points(dt).map_err(err)?;
                     }
                 }
                 self.stage_seconds.add("solid points step", t0);
                 let t0 = std::time::Instant::now();
                 for p in &mut self.plates {
+                    // `PlateBody::step` phase by phase, to book what the constraints took
                     let _s = info_span!("mpm plate step").entered();
-                    p.body.step(dt, g).map_err(|e| mpm_error(&p.name, e))?;
+                    let err = |e| mpm_error(&p.name, e);
+                    p.body.project_to_vertices(None).map_err(err)?;
+                    p.body.advance_vertices(dt, g);
+                    constraint_impulse::plate_alone(
+                        &p.body,
+                        dt,
+                        g,
+                        &mut self.step_constraint_impulse,
+                    );
+                    p.body.interpolate_to_points(dt).map_err(err)?;
                 }
                 if !self.plates.is_empty() {
                     self.stage_seconds.add("plate points step", t0);
@@ -1100,26 +1121,12 @@ impl Simulation {
                 s.body
                     .set_velocity_change(&sc.dv)
                     .map_err(|e| mpm_error(&s.name, e))?;
-                // what the vertex constraints (symmetry planes, walls, fixed faces) took: from
-                // the change over the step, and through the PIC share from the start-of-step
-                // velocity, which they set too (`start_constraint_impulse`)
-                let f = &s.body.field;
-                let pic = 1.0 - s.body.settings.flip_fraction;
-                for v in 0..f.len() {
-                    let sv = &f.sums[v];
-                    if sv.mass > 0.0 {
-                        for a in 0..3 {
-                            self.step_constraint_impulse[a] += sv.mass
-                                * (f.velocity_new[v][a] - f.velocity[v][a] - sc.dv[v][a])
-                                + start_constraint_impulse(
-                                    pic,
-                                    sv.mass,
-                                    f.velocity[v][a],
-                                    sv.momentum[a],
-                                );
-                        }
-                    }
-                }
+                // what the vertex constraints (symmetry planes, walls, fixed faces) took
+                constraint_impulse::solid_coupled(
+                    &s.body,
+                    &sc.dv,
+                    &mut self.step_constraint_impulse,
+                );
                 s.body
                     .interpolate_to_points(dt)
                     .map_err(|e| mpm_error(&s.name, e))?;
@@ -1142,26 +1149,13 @@ impl Simulation {
                     }
                 }
                 p.body.constraints.apply_velocity(&mut f.velocity_new);
-                // what the vertex constraints took, against the unconstrained update (and
-                // through the PIC share from the start-of-step velocity)
-                let f = &p.body.field;
-                let pic = 1.0 - p.body.settings.flip_fraction;
-                for v in 0..f.sums.len() {
-                    let sv = &f.sums[v];
-                    if sv.mass > 0.0 {
-                        for a in 0..3 {
-                            let free = f.velocity[v][a] + dt * sv.force[a] / sv.mass + sc.dv[v][a];
-                            self.step_constraint_impulse[a] += sv.mass
-                                * (f.velocity_new[v][a] - free)
-                                + start_constraint_impulse(
-                                    pic,
-                                    sv.mass,
-                                    f.velocity[v][a],
-                                    sv.momentum[a],
-                                );
-                        }
-                    }
-                }
+                // what the vertex constraints took
+                constraint_impulse::plate_coupled(
+                    &p.body,
+                    dt,
+                    &sc.dv,
+                    &mut self.step_constraint_impulse,
+                );
                 p.body
                     .interpolate_to_points(dt)
                     .map_err(|e| mpm_error(&p.name, e))?;
@@ -1718,21 +1712,6 @@ fn describe_ice_limit(ice: &IceSolver, lagrangian: &[LagrangianMaterial]) -> Str
         ));
     }
     out
-}
-
-/// The impulse the vertex constraints give a body's points through the PIC share `pic` of
-/// their velocity update, at one vertex and axis. The points' new momentum is
-/// `P + sum_v m_v du_v + pic sum_v (m_v u_v - p_v)`: the PIC share interpolates the
-/// end-of-step vertex velocity `u_v + du_v`, whose start-of-step part `u_v` is the vertex
-/// momentum `p_v / m_v` after the constraints have set it, so `m_v u_v - p_v` is what they
-/// took from the start (zero away from constrained vertices).
-#[inline]
-fn start_constraint_impulse(pic: f64, mass: f64, start_velocity: f64, momentum: f64) -> f64 {
-    if pic == 0.0 {
-        0.0
-    } else {
-        pic * (mass * start_velocity - momentum)
-    }
 }
 
 #[cfg(test)]

@@ -117,6 +117,15 @@ fn a_solid_only_run_through_the_coupling_is_the_mpm_run_bit_for_bit() {
         sim.last_step().unwrap().limited_by.contains("end time")
             || sim.last_step().unwrap().limited_by.contains("bar")
     );
+    // the fixed end's impulse is booked: the momentum balances to round-off
+    let l = sim.ledger();
+    let (wall, imbalance) = (l.constraint_impulse[0], l.momentum_imbalance()[0]);
+    println!("solid-only bar: the fixed end's impulse {wall:.4e}, imbalance {imbalance:.1e}");
+    assert!(wall.abs() > 0.1, "{wall}");
+    assert!(
+        imbalance.abs() < 1e-12 * wall.abs().max(1.0),
+        "{imbalance} of {wall}"
+    );
 }
 
 /// Two solid bodies of different materials (a steel and an aluminium block, 4 mm cubes on a

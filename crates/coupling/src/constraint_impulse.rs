@@ -1,0 +1,111 @@
+//! The impulse the vertex constraints (symmetry planes, walls, fixed and clamped faces) give
+//! a body's points in one step, a named source of the momentum ledger: the constrained
+//! end-of-step vertex velocity against the unconstrained update, `m_v (u_new - u_free)`, plus
+//! what they take through the PIC share `pic` of the points' update. That share interpolates
+//! the end-of-step velocity, whose start-of-step part is the vertex momentum `p_v / m_v`
+//! after the constraints have set it too, so they also give `pic (m_v u_v - p_v)`. The
+//! points' new momentum is then exactly `P + sum_v m_v (u_free - u_v) + impulse`.
+
+use mpm::plate_body::PlateBody;
+use mpm::{SolidBody, StressUpdate};
+
+/// Adds `m (u_new - u_free) + pic (m u - p)` at one vertex to `out`, `u_free` per axis.
+#[inline]
+fn add_at_vertex(
+    out: &mut [f64; 3],
+    pic: f64,
+    mass: f64,
+    momentum: [f64; 3],
+    start: [f64; 3],
+    end: [f64; 3],
+    free: [f64; 3],
+) {
+    for a in 0..3 {
+        out[a] += mass * (end[a] - free[a]);
+        if pic != 0.0 {
+            out[a] += pic * (mass * start[a] - momentum[a]);
+        }
+    }
+}
+
+/// A solid in a coupled step, its unconstrained end-of-step velocity `u + dv` (`dv` per
+/// vertex, the whole change the step gave it).
+pub fn solid_coupled<M: StressUpdate>(body: &SolidBody<M>, dv: &[[f64; 3]], out: &mut [f64; 3]) {
+    let f = &body.field;
+    let pic = 1.0 - body.settings.flip_fraction;
+    for v in 0..f.len() {
+        let s = &f.sums[v];
+        if s.mass > 0.0 {
+            let u = f.velocity[v];
+            let free = std::array::from_fn(|a| u[a] + dv[v][a]);
+            add_at_vertex(out, pic, s.mass, s.momentum, u, f.velocity_new[v], free);
+        }
+    }
+}
+
+/// A solid stepping alone ([`SolidBody::advance_vertices`]): unconstrained
+/// `u + dt ((f_int + f_ext) / m + g)`.
+pub fn solid_alone<M: StressUpdate>(
+    body: &SolidBody<M>,
+    dt: f64,
+    gravity: [f64; 3],
+    out: &mut [f64; 3],
+) {
+    let f = &body.field;
+    let pic = 1.0 - body.settings.flip_fraction;
+    let rule = body.settings.mass_rule;
+    for v in 0..f.len() {
+        let s = &f.sums[v];
+        if s.mass > 0.0 {
+            let (u, m) = (f.velocity[v], s.force_mass(rule));
+            let fe = f.external_force[v];
+            let free = std::array::from_fn(|a| {
+                u[a] + dt * ((s.internal_force[a] + fe[a]) / m + gravity[a])
+            });
+            add_at_vertex(out, pic, s.mass, s.momentum, u, f.velocity_new[v], free);
+        }
+    }
+}
+
+/// A plate in a coupled step: unconstrained `u + dt f / m + dv`.
+pub fn plate_coupled<M: StressUpdate>(
+    body: &PlateBody<M>,
+    dt: f64,
+    dv: &[[f64; 3]],
+    out: &mut [f64; 3],
+) {
+    let f = &body.field;
+    let pic = 1.0 - body.settings.flip_fraction;
+    for v in 0..f.sums.len() {
+        let s = &f.sums[v];
+        if s.mass > 0.0 {
+            let u = f.velocity[v];
+            let free = std::array::from_fn(|a| u[a] + dt * s.force[a] / s.mass + dv[v][a]);
+            add_at_vertex(out, pic, s.mass, s.momentum, u, f.velocity_new[v], free);
+        }
+    }
+}
+
+/// A plate stepping alone ([`PlateBody::advance_vertices`]): unconstrained
+/// `d (u + dt ((f + f_ext) / m + g))`, `d` its damping factor.
+pub fn plate_alone<M: StressUpdate>(
+    body: &PlateBody<M>,
+    dt: f64,
+    gravity: [f64; 3],
+    out: &mut [f64; 3],
+) {
+    let f = &body.field;
+    let pic = 1.0 - body.settings.flip_fraction;
+    let damp = 1.0 / (1.0 + body.settings.damping * dt);
+    for v in 0..f.sums.len() {
+        let s = &f.sums[v];
+        if s.mass > 0.0 {
+            let u = f.velocity[v];
+            let fe = f.external_force[v];
+            let free = std::array::from_fn(|a| {
+                damp * (u[a] + dt * ((s.force[a] + fe[a]) / s.mass + gravity[a]))
+            });
+            add_at_vertex(out, pic, s.mass, s.momentum, u, f.velocity_new[v], free);
+        }
+    }
+}
