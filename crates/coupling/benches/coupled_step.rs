@@ -2,7 +2,10 @@
 //! 10 m/s, 50^3 cells, 8000 points), and the cost the coupling adds to a fluid-only scene.
 #[path = "common/advect_scene.rs"]
 mod advect_scene;
+#[path = "common/compressed_block.rs"]
+mod compressed_block;
 use advect_scene::{advect_scene, ice};
+use compressed_block::compressed_copper_block;
 use coupling::{Numerics, SimulationBuilder, TimeStepControl};
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use grid::{Boundaries, BoundaryKind, Grid};
@@ -97,36 +100,6 @@ fn bench(c: &mut Criterion) {
         );
     }
     g.finish();
-}
-
-/// A 20^3-cell copper block (J2 plasticity, 2^3 points per cell) centred in `grid`, under a
-/// uniaxial compression at 10 /s (slow enough that the thousands of steps a benchmark takes
-/// leave the block nearly as it was: each benchmark starts from the same state).
-fn compressed_copper_block(grid: &Grid) -> mpm::SolidBody<constitutive::SolidModel> {
-    use mpm::shape_functions::Lattice;
-    use mpm::{DomainFaces, SolidBody, SolidPoints, SolidSettings, VertexConstraints};
-    let copper = constitutive::SolidModel::j2(117e9, 0.35, 70e6, 100e6).unwrap();
-    let (lo, hi) = (0.05, 0.25);
-    let pts = SolidPoints::fill_box(
-        &Lattice::new(grid),
-        [lo; 3],
-        [hi; 3],
-        [2, 2, 2],
-        8930.0,
-        |_| true,
-        |x| [-10.0 * (x[0] - 0.15), 0.0, 0.0],
-    )
-    .unwrap();
-    assert_eq!(pts.len(), 64_000);
-    SolidBody::new(
-        grid,
-        pts,
-        copper,
-        8930.0,
-        SolidSettings::default(),
-        VertexConstraints::from_faces(grid, &DomainFaces::free()),
-    )
-    .unwrap()
 }
 
 criterion_group!(benches, bench);

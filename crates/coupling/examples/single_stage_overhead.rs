@@ -3,13 +3,14 @@
 //! `cargo run --release -p coupling --example single_stage_overhead -- [fluid|solid] [steps] [max_retries]`.
 //! Fluid: 50^3 cells of air at 10 m/s with a 1% pressure wave (`ice` alone). Solid: a copper
 //! block of 64 000 points under compression (`mpm` alone). The states are compared at the end.
-use constitutive::{Eos, IdealGas, SolidModel};
+use constitutive::{Eos, IdealGas};
 use coupling::{Numerics, SimulationBuilder, TimeStepControl};
 use grid::{Boundaries, BoundaryKind, Grid};
 use ice::{CellInit, FluidMaterial, IceConfig, IceSolver, MaterialInit, MomentumExchange};
-use mpm::shape_functions::Lattice;
-use mpm::{DomainFaces, SolidBody, SolidPoints, SolidSettings, VertexConstraints};
 use std::time::Instant;
+#[path = "../benches/common/compressed_block.rs"]
+mod compressed_block;
+use compressed_block::compressed_copper_block;
 
 fn main() {
     let arg = |i: usize| std::env::args().nth(i);
@@ -64,27 +65,8 @@ fn main() {
         }
         "solid" => {
             grid = Grid::from_spacing([0.0; 3], [0.01; 3], [30, 30, 30]).unwrap();
-            let copper = SolidModel::j2(117e9, 0.35, 70e6, 100e6).unwrap();
-            let pts = SolidPoints::fill_box(
-                &Lattice::new(&grid),
-                [0.05; 3],
-                [0.25; 3],
-                [2, 2, 2],
-                8930.0,
-                |_| true,
-                |x| [-10.0 * (x[0] - 0.15), 0.0, 0.0],
-            )
-            .unwrap();
-            let body = SolidBody::new(
-                &grid,
-                pts,
-                copper,
-                8930.0,
-                SolidSettings::default(),
-                VertexConstraints::from_faces(&grid, &DomainFaces::free()),
-            )
-            .unwrap();
-            let eos = copper.solid_eos(8930.0, 0.0).unwrap();
+            let body = compressed_copper_block(&grid);
+            let eos = body.model.solid_eos(8930.0, 0.0).unwrap();
             sim = SimulationBuilder::new(grid, b)
                 .solid("copper", body.clone(), eos)
                 .numerics(numerics)

@@ -82,6 +82,15 @@ pub fn barotropic_fluid_energy(ice: &ice::IceSolver) -> BarotropicFluidEnergy {
     out
 }
 
+/// `sum_b block(b)` over `blocks` blocks: each block computed in parallel, the block sums
+/// added in block order (the same bits for any number of threads).
+fn ordered_block_sums(blocks: usize, block: impl Fn(usize) -> [f64; 6] + Sync + Send) -> [f64; 6] {
+    use rayon::prelude::*;
+    let sums: Vec<[f64; 6]> = (0..blocks).into_par_iter().map(block).collect();
+    sums.iter()
+        .fold([0.0; 6], |a, b| std::array::from_fn(|j| a[j] + b[j]))
+}
+
 /// Cells per block of the sums in [`eulerian_totals`].
 const SUM_BLOCK_CELLS: usize = 2048;
 
@@ -91,7 +100,6 @@ const SUM_BLOCK_CELLS: usize = 2048;
 /// blocks of a fixed number of cells summed in parallel and the block sums added in order:
 /// the same bits for any number of threads.
 pub fn eulerian_totals(ice: &ice::IceSolver) -> Totals {
-    use rayon::prelude::*;
     let nm = ice.num_materials();
     let st = &ice.state;
     let thermal = !st.energy.is_empty();
@@ -116,11 +124,7 @@ pub fn eulerian_totals(ice: &ice::IceSolver) -> Totals {
         }
         t
     };
-    let blocks = st.mass.len().div_ceil(SUM_BLOCK_CELLS * nm);
-    let sums: Vec<[f64; 6]> = (0..blocks).into_par_iter().map(block).collect();
-    let t = sums
-        .iter()
-        .fold([0.0; 6], |a, b| std::array::from_fn(|j| a[j] + b[j]));
+    let t = ordered_block_sums(st.mass.len().div_ceil(SUM_BLOCK_CELLS * nm), block);
     Totals {
         mass: t[0],
         momentum: [t[1], t[2], t[3]],
@@ -136,7 +140,6 @@ const SUM_BLOCK_POINTS: usize = 4096;
 /// pass: blocks of a fixed number of points summed in parallel and the block sums added in
 /// order (the same bits for any number of threads).
 pub fn solid_totals(points: &mpm::SolidPoints) -> Totals {
-    use rayon::prelude::*;
     let n = points.len();
     // [mass, px, py, pz, kinetic, internal]
     let block = |b: usize| -> [f64; 6] {
@@ -154,13 +157,7 @@ pub fn solid_totals(points: &mpm::SolidPoints) -> Totals {
         }
         t
     };
-    let sums: Vec<[f64; 6]> = (0..n.div_ceil(SUM_BLOCK_POINTS))
-        .into_par_iter()
-        .map(block)
-        .collect();
-    let t = sums
-        .iter()
-        .fold([0.0; 6], |a, b| std::array::from_fn(|j| a[j] + b[j]));
+    let t = ordered_block_sums(n.div_ceil(SUM_BLOCK_POINTS), block);
     Totals {
         mass: t[0],
         momentum: [t[1], t[2], t[3]],
