@@ -4,7 +4,8 @@
 //! what they take through the PIC share `pic` of the points' update. That share interpolates
 //! the end-of-step velocity, whose start-of-step part is the vertex momentum `p_v / m_v`
 //! after the constraints have set it too, so they also give `pic (m_v u_v - p_v)`. The
-//! points' new momentum is then exactly `P + sum_v m_v (u_free - u_v) + impulse`.
+//! points' new momentum is then exactly `P + sum_v m_v (u_free - u_v) + impulse`. Both
+//! parts vanish away from the constrained vertices, so only those are visited.
 
 use mpm::plate_body::PlateBody;
 use mpm::{SolidBody, StressUpdate};
@@ -33,7 +34,7 @@ fn add_at_vertex(
 pub fn solid_coupled<M: StressUpdate>(body: &SolidBody<M>, dv: &[[f64; 3]], out: &mut [f64; 3]) {
     let f = &body.field;
     let pic = 1.0 - body.settings.flip_fraction;
-    for v in 0..f.len() {
+    for v in body.constraints.vertices() {
         let s = &f.sums[v];
         if s.mass > 0.0 {
             let u = f.velocity[v];
@@ -54,7 +55,7 @@ pub fn solid_alone<M: StressUpdate>(
     let f = &body.field;
     let pic = 1.0 - body.settings.flip_fraction;
     let rule = body.settings.mass_rule;
-    for v in 0..f.len() {
+    for v in body.constraints.vertices() {
         let s = &f.sums[v];
         if s.mass > 0.0 {
             let (u, m) = (f.velocity[v], s.force_mass(rule));
@@ -76,7 +77,7 @@ pub fn plate_coupled<M: StressUpdate>(
 ) {
     let f = &body.field;
     let pic = 1.0 - body.settings.flip_fraction;
-    for v in 0..f.sums.len() {
+    for v in body.constraints.vertices() {
         let s = &f.sums[v];
         if s.mass > 0.0 {
             let u = f.velocity[v];
@@ -97,7 +98,7 @@ pub fn plate_alone<M: StressUpdate>(
     let f = &body.field;
     let pic = 1.0 - body.settings.flip_fraction;
     let damp = 1.0 / (1.0 + body.settings.damping * dt);
-    for v in 0..f.sums.len() {
+    for v in body.constraints.vertices() {
         let s = &f.sums[v];
         if s.mass > 0.0 {
             let u = f.velocity[v];

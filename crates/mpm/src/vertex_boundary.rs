@@ -263,6 +263,11 @@ impl VertexConstraints {
         self.count
     }
 
+    /// The constrained vertices, each once, in increasing order.
+    pub fn vertices(&self) -> impl Iterator<Item = usize> + '_ {
+        self.entries.iter().map(|e| e.0)
+    }
+
     /// Number of constrained vertices.
     pub fn len(&self) -> usize {
         self.entries.len()
