@@ -10,21 +10,30 @@
 use mpm::plate_body::PlateBody;
 use mpm::{SolidBody, StressUpdate};
 
-/// Adds `m (u_new - u_free) + pic (m u - p)` at one vertex to `out`, `u_free` per axis.
-#[inline]
-fn add_at_vertex(
-    out: &mut [f64; 3],
-    pic: f64,
+/// One vertex's part: its mass `m`, momentum `p`, start-of-step velocity `u`, constrained
+/// end-of-step velocity `u_new` and unconstrained one `u_free`.
+struct AtVertex {
     mass: f64,
     momentum: [f64; 3],
     start: [f64; 3],
     end: [f64; 3],
     free: [f64; 3],
+}
+
+/// Adds `m (u_new - u_free) + pic (m u - p)` over the constrained `vertices` to `out`
+/// (`at` gives `None` for a vertex without mass).
+fn add_over(
+    out: &mut [f64; 3],
+    pic: f64,
+    vertices: impl Iterator<Item = usize>,
+    at: impl Fn(usize) -> Option<AtVertex>,
 ) {
-    for a in 0..3 {
-        out[a] += mass * (end[a] - free[a]);
-        if pic != 0.0 {
-            out[a] += pic * (mass * start[a] - momentum[a]);
+    for x in vertices.filter_map(at) {
+        for a in 0..3 {
+            out[a] += x.mass * (x.end[a] - x.free[a]);
+            if pic != 0.0 {
+                out[a] += pic * (x.mass * x.start[a] - x.momentum[a]);
+            }
         }
     }
 }
@@ -33,15 +42,21 @@ fn add_at_vertex(
 /// vertex, the whole change the step gave it).
 pub fn solid_coupled<M: StressUpdate>(body: &SolidBody<M>, dv: &[[f64; 3]], out: &mut [f64; 3]) {
     let f = &body.field;
-    let pic = 1.0 - body.settings.flip_fraction;
-    for v in body.constraints.vertices() {
-        let s = &f.sums[v];
-        if s.mass > 0.0 {
-            let u = f.velocity[v];
-            let free = std::array::from_fn(|a| u[a] + dv[v][a]);
-            add_at_vertex(out, pic, s.mass, s.momentum, u, f.velocity_new[v], free);
-        }
-    }
+    add_over(
+        out,
+        1.0 - body.settings.flip_fraction,
+        body.constraints.vertices(),
+        |v| {
+            let (s, u) = (&f.sums[v], f.velocity[v]);
+            (s.mass > 0.0).then(|| AtVertex {
+                mass: s.mass,
+                momentum: s.momentum,
+                start: u,
+                end: f.velocity_new[v],
+                free: std::array::from_fn(|a| u[a] + dv[v][a]),
+            })
+        },
+    );
 }
 
 /// A solid stepping alone ([`SolidBody::advance_vertices`]): unconstrained
@@ -53,19 +68,25 @@ pub fn solid_alone<M: StressUpdate>(
     out: &mut [f64; 3],
 ) {
     let f = &body.field;
-    let pic = 1.0 - body.settings.flip_fraction;
     let rule = body.settings.mass_rule;
-    for v in body.constraints.vertices() {
-        let s = &f.sums[v];
-        if s.mass > 0.0 {
-            let (u, m) = (f.velocity[v], s.force_mass(rule));
-            let fe = f.external_force[v];
-            let free = std::array::from_fn(|a| {
-                u[a] + dt * ((s.internal_force[a] + fe[a]) / m + gravity[a])
-            });
-            add_at_vertex(out, pic, s.mass, s.momentum, u, f.velocity_new[v], free);
-        }
-    }
+    add_over(
+        out,
+        1.0 - body.settings.flip_fraction,
+        body.constraints.vertices(),
+        |v| {
+            let (s, u, fe) = (&f.sums[v], f.velocity[v], f.external_force[v]);
+            let m = s.force_mass(rule);
+            (s.mass > 0.0).then(|| AtVertex {
+                mass: s.mass,
+                momentum: s.momentum,
+                start: u,
+                end: f.velocity_new[v],
+                free: std::array::from_fn(|a| {
+                    u[a] + dt * ((s.internal_force[a] + fe[a]) / m + gravity[a])
+                }),
+            })
+        },
+    );
 }
 
 /// A plate in a coupled step: unconstrained `u + dt f / m + dv`.
@@ -76,15 +97,21 @@ pub fn plate_coupled<M: StressUpdate>(
     out: &mut [f64; 3],
 ) {
     let f = &body.field;
-    let pic = 1.0 - body.settings.flip_fraction;
-    for v in body.constraints.vertices() {
-        let s = &f.sums[v];
-        if s.mass > 0.0 {
-            let u = f.velocity[v];
-            let free = std::array::from_fn(|a| u[a] + dt * s.force[a] / s.mass + dv[v][a]);
-            add_at_vertex(out, pic, s.mass, s.momentum, u, f.velocity_new[v], free);
-        }
-    }
+    add_over(
+        out,
+        1.0 - body.settings.flip_fraction,
+        body.constraints.vertices(),
+        |v| {
+            let (s, u) = (&f.sums[v], f.velocity[v]);
+            (s.mass > 0.0).then(|| AtVertex {
+                mass: s.mass,
+                momentum: s.momentum,
+                start: u,
+                end: f.velocity_new[v],
+                free: std::array::from_fn(|a| u[a] + dt * s.force[a] / s.mass + dv[v][a]),
+            })
+        },
+    );
 }
 
 /// A plate stepping alone ([`PlateBody::advance_vertices`]): unconstrained
@@ -96,17 +123,22 @@ pub fn plate_alone<M: StressUpdate>(
     out: &mut [f64; 3],
 ) {
     let f = &body.field;
-    let pic = 1.0 - body.settings.flip_fraction;
     let damp = 1.0 / (1.0 + body.settings.damping * dt);
-    for v in body.constraints.vertices() {
-        let s = &f.sums[v];
-        if s.mass > 0.0 {
-            let u = f.velocity[v];
-            let fe = f.external_force[v];
-            let free = std::array::from_fn(|a| {
-                damp * (u[a] + dt * ((s.force[a] + fe[a]) / s.mass + gravity[a]))
-            });
-            add_at_vertex(out, pic, s.mass, s.momentum, u, f.velocity_new[v], free);
-        }
-    }
+    add_over(
+        out,
+        1.0 - body.settings.flip_fraction,
+        body.constraints.vertices(),
+        |v| {
+            let (s, u, fe) = (&f.sums[v], f.velocity[v], f.external_force[v]);
+            (s.mass > 0.0).then(|| AtVertex {
+                mass: s.mass,
+                momentum: s.momentum,
+                start: u,
+                end: f.velocity_new[v],
+                free: std::array::from_fn(|a| {
+                    damp * (u[a] + dt * ((s.force[a] + fe[a]) / s.mass + gravity[a]))
+                }),
+            })
+        },
+    );
 }

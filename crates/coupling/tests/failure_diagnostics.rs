@@ -8,11 +8,10 @@ use coupling::{CheckpointReason, CouplingError, Numerics, SimulationBuilder, Tim
 use grid::{Boundaries, BoundaryKind, Grid};
 use mpm::DomainFaces;
 
-#[test]
-fn a_point_leaving_the_grid_stops_the_run_after_bounded_retries_with_a_checkpoint() {
+/// A block touching the upper x face of a 4^3 grid, flying out of it at 1 km/s.
+fn flying_block() -> (Grid, SolidModel, mpm::SolidBody<SolidModel>) {
     let grid = Grid::new([0.0; 3], [1.0, 1.0, 1.0], [4, 4, 4]).unwrap();
     let model = SolidModel::elastic(1e6, 0.3).unwrap();
-    // a block touching the upper x face, flying out of the grid
     let body = solid_box(
         &grid,
         [0.5, 0.25, 0.25],
@@ -23,6 +22,12 @@ fn a_point_leaving_the_grid_stops_the_run_after_bounded_retries_with_a_checkpoin
         0.0,
         DomainFaces::free(),
     );
+    (grid, model, body)
+}
+
+#[test]
+fn a_point_leaving_the_grid_stops_the_run_after_bounded_retries_with_a_checkpoint() {
+    let (grid, model, body) = flying_block();
     let control = TimeStepControl {
         max_retries: 3,
         ..TimeStepControl::default()
@@ -74,18 +79,7 @@ fn a_point_leaving_the_grid_stops_the_run_after_bounded_retries_with_a_checkpoin
 /// The flying block of the test above with air around it, with retries at most
 /// `max_retries` times per step and a retry copy every `every` steps.
 fn block_in_air(max_retries: usize, every: usize) -> coupling::Simulation {
-    let grid = Grid::new([0.0; 3], [1.0, 1.0, 1.0], [4, 4, 4]).unwrap();
-    let model = SolidModel::elastic(1e6, 0.3).unwrap();
-    let body = solid_box(
-        &grid,
-        [0.5, 0.25, 0.25],
-        [1.0, 0.75, 0.75],
-        1000.0,
-        model,
-        [1e3, 0.0, 0.0],
-        0.0,
-        DomainFaces::free(),
-    );
+    let (grid, model, body) = flying_block();
     let numerics = Numerics {
         time_step: TimeStepControl {
             max_retries,
