@@ -6,6 +6,12 @@
 //! may use differ between the versions. No fused multiply-add is formed (Rust does not
 //! contract `a * b + c`), so every version performs the same IEEE operations and the results
 //! are the same bit for bit whichever version runs.
+//!
+//! Measured and left: letting the compiler contract every `a * b + c` of the crate into a
+//! fused multiply-add (`-C llvm-args=-fp-contract=fast`: 411 of them in the gather's
+//! kernel) left the benchmark's step where it was, 157.6 against 156.6 ns per point (`cargo
+//! run --release -p mpm --example solid_step_phases 1 dienes usl 50 20`): the kernels are
+//! bound by the loads, stores and shuffles around the arithmetic, not by the arithmetic.
 
 /// A kernel handed to the dispatch; `call_mut` of an `FnMut` closure is the closure's own
 /// body, so an `#[inline(always)]` closure is compiled inside the dispatched function.

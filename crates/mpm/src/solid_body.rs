@@ -904,7 +904,12 @@ impl<M: StressUpdate> SolidBody<M> {
     /// momentum per vertex, the force per gradient axis as four sums per stress row, in
     /// explicitly packed 4-lane registers: 40 % fewer operations) and adding the sums to
     /// the records once per cell took 44 ns per point on the benchmark's case against 45.5
-    /// for this kernel; the arithmetic is not what bounds it.
+    /// for this kernel; the arithmetic is not what bounds it. Compiled for AVX2 (run-time
+    /// dispatch) with each record read as four 4-lane quadruples (`[m m V V]`, `[px px py
+    /// py]`, `[pz pz fx fx]`, `[fy fy fz fz]`, the weights formed in registers; the same sums
+    /// bit for bit), the projection took 68 ns per point against 58 for this kernel in SSE2,
+    /// and 85 with a cell's run of points summed first (61 in SSE2): this processor splits a
+    /// 256-bit access in two, and a record written by one point is read back by the next.
     fn deposit_linear(&mut self, with_force: bool, pressure: Option<&[f64]>) {
         let lat = self.lat;
         let pts = &self.points;
