@@ -780,6 +780,8 @@ pub fn solids_of(
         let settings = SolidSettings {
             flip_fraction: s.numerics.flip_blend,
             points_per_cell: [ppc; 3],
+            // no response, output or probe of a scene reads the deformation gradient
+            track_deformation_gradient: false,
             ..SolidSettings::default()
         };
         let body = mpm::SolidBody::new(

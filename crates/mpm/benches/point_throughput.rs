@@ -1,5 +1,6 @@
 //! Point-updates per second (points x steps / s) of one explicit step: 10^6 solid points in
-//! 3D (S1, J2 stress update, USL, Dienes rotation) and plate points with 5 layers
+//! 3D (S1, J2 stress update, USL, Dienes rotation; with the deformation gradient tracked,
+//! the default, and untracked, as the app's scenes run) and plate points with 5 layers
 //! (plane-stress J2), on 1 and 2 threads.
 
 use std::hint::black_box;
@@ -14,7 +15,11 @@ use mpm::{
     SolidBody, SolidPoints, SolidSettings, StressUpdate, VertexConstraints,
 };
 
-fn solid_body<M: StressUpdate + Clone>(model: M, rotation: FrameRotation) -> SolidBody<M> {
+fn solid_body<M: StressUpdate + Clone>(
+    model: M,
+    rotation: FrameRotation,
+    track_deformation_gradient: bool,
+) -> SolidBody<M> {
     // 50^3 cells filled with 2^3 points each = 10^6 points, in a 64^3 grid
     let grid = Grid::new([0.0; 3], [1.0; 3], [64, 64, 64]).unwrap();
     let lat = Lattice::new(&grid);
@@ -39,6 +44,7 @@ fn solid_body<M: StressUpdate + Clone>(model: M, rotation: FrameRotation) -> Sol
     .unwrap();
     let settings = SolidSettings {
         rotation,
+        track_deformation_gradient,
         ..SolidSettings::default()
     };
     SolidBody::new(
@@ -125,27 +131,41 @@ fn bench(c: &mut Criterion) {
         group.warm_up_time(Duration::from_secs(1));
         group.measurement_time(Duration::from_secs(6));
         {
-            let cases: Vec<(&str, FrameRotation, bool)> = vec![
+            // (name, rotation, the lean J2 of this crate or the constitutive crate's, F
+            // tracked)
+            let cases: Vec<(&str, FrameRotation, bool, bool)> = vec![
                 (
                     "solid_1e6_S1_J2lean_USL_Dienes",
                     FrameRotation::Dienes,
                     true,
+                    true,
+                ),
+                (
+                    "solid_1e6_S1_J2lean_USL_Dienes_untrackedF",
+                    FrameRotation::Dienes,
+                    true,
+                    false,
                 ),
                 (
                     "solid_1e6_S1_J2lean_USL_HughesWinget",
                     FrameRotation::HughesWinget,
+                    true,
                     true,
                 ),
                 (
                     "solid_1e6_S1_J2constitutive_USL_Dienes",
                     FrameRotation::Dienes,
                     false,
+                    true,
                 ),
             ];
-            for (name, rotation, lean) in cases {
+            for (name, rotation, lean, track) in cases {
                 if lean {
-                    let mut body =
-                        solid_body(IsotropicSolid::j2_linear(200e9, 0.3, 1e12, 1e9), rotation);
+                    let mut body = solid_body(
+                        IsotropicSolid::j2_linear(200e9, 0.3, 1e12, 1e9),
+                        rotation,
+                        track,
+                    );
                     let dt = body.stable_time_step(0.3);
                     report_cpu_rate(name, threads, body.points.len(), 10, || {
                         pool.install(|| {
@@ -159,8 +179,11 @@ fn bench(c: &mut Criterion) {
                         b.iter(|| pool.install(|| body.step(black_box(dt), [0.0; 3]).unwrap()))
                     });
                 } else {
-                    let mut body =
-                        solid_body(SolidModel::j2(200e9, 0.3, 1e12, 1e9).unwrap(), rotation);
+                    let mut body = solid_body(
+                        SolidModel::j2(200e9, 0.3, 1e12, 1e9).unwrap(),
+                        rotation,
+                        track,
+                    );
                     let dt = body.stable_time_step(0.3);
                     report_cpu_rate(name, threads, body.points.len(), 5, || {
                         pool.install(|| {

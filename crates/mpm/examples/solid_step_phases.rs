@@ -1,7 +1,8 @@
 //! CPU time (of the one worker thread) of the phases of a solid step (10^6 points, S1, lean J2, USL, Dienes) on the
 //! benchmark's case: `cargo run --release -p mpm --example solid_step_phases [threads] [dienes|hw|none]
-//! [usl|usf|musl] [cells] [steps]` (`cells` per axis of the filled box, 2^3 points each; default
-//! 50; `steps` timed, default 10, 200 for fewer than 10^5 points).
+//! [usl|usf|musl] [cells] [steps] [untracked]` (`cells` per axis of the filled box, 2^3 points
+//! each; default 50; `steps` timed, default 10, 200 for fewer than 10^5 points; `untracked`:
+//! the deformation gradient left alone).
 
 use grid::Grid;
 use mpm::shape_functions::Lattice;
@@ -63,10 +64,13 @@ fn main() {
         Some("musl") => UpdateOrder::Musl,
         _ => UpdateOrder::Usl,
     };
+    // a sixth argument `untracked`: the deformation gradient left alone
+    let track_deformation_gradient = std::env::args().nth(6).as_deref() != Some("untracked");
     let settings = SolidSettings {
         sort_interval: 0,
         rotation,
         order,
+        track_deformation_gradient,
         ..SolidSettings::default()
     };
     let n = pts.len();

@@ -1,6 +1,7 @@
 //! The stress update of a batch of [`BATCH`] solid points at a time (METHOD step 6): the
 //! constitutive update ([`StressUpdate::update_batch`]), the frame rotation
-//! ([`rotate_stress_batch`]), the deformation gradient `F <- (I + dt L) F`, the volume
+//! ([`rotate_stress_batch`]), the deformation gradient `F <- (I + dt L) F` (where it is
+//! tracked, [`crate::SolidSettings::track_deformation_gradient`]), the volume
 //! `V <- V det(I + dt L)` and the stress power `V sigma : d` (midpoint in time).
 //!
 //! Each stage is one loop over the batch's points with a branch-free body, which the
@@ -31,12 +32,13 @@ pub(crate) fn sym_batch(l: &BatchMat) -> BatchSym {
 }
 
 /// The stress update of a full batch of points from their velocity gradients `l`:
-/// stresses `ss`, histories `hs`, deformation gradients `fs`, volumes `vs` and internal
+/// stresses `ss`, histories `hs`, deformation gradients `fs` (left alone unless
+/// `TRACK_F`), volumes `vs` and internal
 /// energies `es`. On a constitutive error, the index in the batch and the error (the step
 /// has then failed).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn update_batch_stress<M: StressUpdate>(
+pub(crate) fn update_batch_stress<M: StressUpdate, const TRACK_F: bool>(
     model: &M,
     rotation: FrameRotation,
     dt: f64,
@@ -67,8 +69,10 @@ pub(crate) fn update_batch_stress<M: StressUpdate>(
                 e + dt * lq[i][j]
             })
         });
-        let f = fs[q];
-        fs[q] = crate::tensor3::mul(&inc, &f);
+        if TRACK_F {
+            let f = fs[q];
+            fs[q] = crate::tensor3::mul(&inc, &f);
+        }
         let v_old = vs[q];
         let v_new = v_old * crate::tensor3::det(&inc);
         // stress power `0.5 (V_old + V_new) sigma_mid : d dt`
@@ -94,6 +98,7 @@ pub(crate) fn update_batch_stress<M: StressUpdate>(
 pub(crate) fn update_partial_batch_stress<M: StressUpdate>(
     model: &M,
     rotation: FrameRotation,
+    track_f: bool,
     dt: f64,
     l: &BatchMat,
     ss: &mut [Sym3],
@@ -120,9 +125,15 @@ pub(crate) fn update_partial_batch_stress<M: StressUpdate>(
     let mut fb: [Mat3; BATCH] = std::array::from_fn(|q| fs[at(q)]);
     let mut vb: [f64; BATCH] = std::array::from_fn(|q| vs[at(q)]);
     let mut eb: [f64; BATCH] = std::array::from_fn(|q| es[at(q)]);
-    update_batch_stress(
-        model, rotation, dt, &lb, &mut sb, &mut hb, &mut fb, &mut vb, &mut eb,
-    )
+    if track_f {
+        update_batch_stress::<M, true>(
+            model, rotation, dt, &lb, &mut sb, &mut hb, &mut fb, &mut vb, &mut eb,
+        )
+    } else {
+        update_batch_stress::<M, false>(
+            model, rotation, dt, &lb, &mut sb, &mut hb, &mut fb, &mut vb, &mut eb,
+        )
+    }
     .map_err(|(q, e)| (q.min(n - 1), e))?;
     ss.copy_from_slice(&sb[..n]);
     hs.copy_from_slice(&hb[..n]);
@@ -138,6 +149,7 @@ pub(crate) fn update_partial_batch_stress<M: StressUpdate>(
 pub(crate) fn update_chunk_stress<M: StressUpdate>(
     model: &M,
     rotation: FrameRotation,
+    track_f: bool,
     dt: f64,
     ls: &[Mat3],
     ss: &mut [Sym3],
@@ -160,6 +172,7 @@ pub(crate) fn update_chunk_stress<M: StressUpdate>(
         update_slices_stress(
             model,
             rotation,
+            track_f,
             dt,
             &l,
             &mut ss[b0..b1],
@@ -180,6 +193,7 @@ pub(crate) fn update_chunk_stress<M: StressUpdate>(
 pub(crate) fn update_slices_stress<M: StressUpdate>(
     model: &M,
     rotation: FrameRotation,
+    track_f: bool,
     dt: f64,
     l: &BatchMat,
     ss: &mut [Sym3],
@@ -195,9 +209,15 @@ pub(crate) fn update_slices_stress<M: StressUpdate>(
         <&mut [f64; BATCH]>::try_from(&mut *vs),
         <&mut [f64; BATCH]>::try_from(&mut *es),
     ) {
-        return update_batch_stress(model, rotation, dt, l, ss, hs, fs, vs, es);
+        // (one compiled version each: a branch per point on `track_f` made the kernel
+        // slower whichever way it went)
+        return if track_f {
+            update_batch_stress::<M, true>(model, rotation, dt, l, ss, hs, fs, vs, es)
+        } else {
+            update_batch_stress::<M, false>(model, rotation, dt, l, ss, hs, fs, vs, es)
+        };
     }
-    update_partial_batch_stress(model, rotation, dt, l, ss, hs, fs, vs, es)
+    update_partial_batch_stress(model, rotation, track_f, dt, l, ss, hs, fs, vs, es)
 }
 
 #[cfg(test)]
@@ -241,7 +261,7 @@ mod tests {
                 );
             for _ in 0..10 {
                 update_chunk_stress(
-                    &model, rotation, 1e-6, &ls, &mut ss, &mut hs, &mut fs, &mut vs, &mut es,
+                    &model, rotation, true, 1e-6, &ls, &mut ss, &mut hs, &mut fs, &mut vs, &mut es,
                 )
                 .unwrap();
             }
@@ -251,6 +271,7 @@ mod tests {
                     update_chunk_stress(
                         &model,
                         rotation,
+                        true,
                         1e-6,
                         &ls[p..=p],
                         std::slice::from_mut(&mut s),

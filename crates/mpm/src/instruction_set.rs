@@ -72,6 +72,7 @@ mod tests {
                     update_slices_stress(
                         &model,
                         FrameRotation::Dienes,
+                        true,
                         1e-6,
                         &l,
                         &mut ss,

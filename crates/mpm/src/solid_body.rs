@@ -103,6 +103,13 @@ pub struct SolidSettings {
     /// inconsistent value at a vertex that holds real mass; with the threshold above the
     /// block stays at round-off up to CFL 0.7.
     pub small_mass_fraction: f64,
+    /// Whether the points' deformation gradient `F` is updated, `F <- (I + dt L) F`
+    /// (default true). No response of this crate reads it (the J2 updates are rate forms
+    /// rotated with the increment's own rotation, and the volume follows `det(I + dt L)`),
+    /// so a run whose outputs do not need `F` may leave it alone: it then stays as it was
+    /// (the identity for new points), and the step saves about 8 ns per point (of 157 on
+    /// the benchmark's case). The other results are the same bit for bit.
+    pub track_deformation_gradient: bool,
 }
 
 /// How the volumetric part of the velocity gradient is taken at a point.
@@ -140,6 +147,7 @@ impl Default for SolidSettings {
             rotation: FrameRotation::Dienes,
             dilatation: Dilatation::PerPoint,
             small_mass_fraction: 5e-2,
+            track_deformation_gradient: true,
         }
     }
 }
@@ -427,6 +435,7 @@ where
     let alpha = settings.flip_fraction;
     let beta = 1.0 - alpha;
     let rotation = settings.rotation;
+    let track_f = settings.track_deformation_gradient;
     (
         pts.position.par_chunks_mut(CHUNK),
         pts.velocity.par_chunks_mut(CHUNK),
@@ -481,6 +490,7 @@ where
                             && let Err((q, e)) = update_slices_stress(
                                 model,
                                 rotation,
+                                track_f,
                                 dt,
                                 &out.gradient,
                                 &mut ss[g0..g1],
@@ -1360,6 +1370,7 @@ impl<M: StressUpdate> SolidBody<M> {
         let shape = self.shape();
         let gmap = VertexMap::global(&lat);
         let rotation = self.settings.rotation;
+        let track_f = self.settings.track_deformation_gradient;
         let vel = given.unwrap_or(if use_new {
             &self.field.velocity_new
         } else {
@@ -1388,7 +1399,7 @@ impl<M: StressUpdate> SolidBody<M> {
                     .iter()
                     .map(|x| velocity_gradient_at(&lat, &gmap, shape, vel, None, *x))
                     .collect();
-                update_chunk_stress(model, rotation, dt, &ls, ss, hs, fs, vs, es)
+                update_chunk_stress(model, rotation, track_f, dt, &ls, ss, hs, fs, vs, es)
                     .err()
                     .map(|(q, e)| (c * CHUNK + q, PointFault::Model(e)))
             })
@@ -1411,6 +1422,7 @@ impl<M: StressUpdate> SolidBody<M> {
         let shape = self.shape();
         let gmap = VertexMap::global(&lat);
         let rotation = self.settings.rotation;
+        let track_f = self.settings.track_deformation_gradient;
         let vel = given.unwrap_or(if use_new {
             &self.field.velocity_new
         } else {
@@ -1474,7 +1486,7 @@ impl<M: StressUpdate> SolidBody<M> {
             .into_par_iter()
             .enumerate()
             .filter_map(|(c, (ls, ss, hs, fs, vs, es))| {
-                update_chunk_stress(model, rotation, dt, ls, ss, hs, fs, vs, es)
+                update_chunk_stress(model, rotation, track_f, dt, ls, ss, hs, fs, vs, es)
                     .err()
                     .map(|(q, e)| (c * CHUNK + q, PointFault::Model(e)))
             })
@@ -1520,5 +1532,77 @@ mod tests {
             }
         }
         assert!((det(&r) - 1.0).abs() < 1e-15);
+    }
+
+    /// A spinning, stretching steel block, 30 steps, with and without `F` tracked: the
+    /// positions, velocities, stresses, volumes and energies agree bit for bit; tracked, `F`
+    /// is the product of the increments (its determinant the volume ratio), untracked it
+    /// stays the identity. For the fused USL gather, USF and the cell-averaged dilatation.
+    #[test]
+    fn leaving_the_deformation_gradient_alone_changes_nothing_else() {
+        use crate::material_response::IsotropicSolid;
+        let grid = Grid::new([0.0; 3], [1.0; 3], [10, 10, 10]).unwrap();
+        let lat = Lattice::new(&grid);
+        let run = |order: UpdateOrder, dilatation: Dilatation, track: bool| {
+            let pts = SolidPoints::fill_box(
+                &lat,
+                [0.3; 3],
+                [0.7; 3],
+                [2, 2, 2],
+                7800.0,
+                |_| true,
+                |x| [3.0 * (x[1] - 0.5), -3.0 * (x[0] - 0.5), 2.0 * (x[2] - 0.5)],
+            )
+            .unwrap();
+            let settings = SolidSettings {
+                order,
+                dilatation,
+                track_deformation_gradient: track,
+                ..SolidSettings::default()
+            };
+            let mut body = SolidBody::new(
+                &grid,
+                pts,
+                IsotropicSolid::j2_linear(200e9, 0.3, 1e8, 1e9),
+                7800.0,
+                settings,
+                VertexConstraints::none(grid.num_vertices()),
+            )
+            .unwrap();
+            let dt = body.stable_time_step(0.3);
+            for _ in 0..30 {
+                body.step(dt, [0.0; 3]).unwrap();
+            }
+            body.points
+        };
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for (order, dilatation) in [
+            (UpdateOrder::Usl, Dilatation::PerPoint),
+            (UpdateOrder::Usf, Dilatation::PerPoint),
+            (UpdateOrder::Usl, Dilatation::CellAverage),
+        ] {
+            let tracked = run(order, dilatation, true);
+            let alone = run(order, dilatation, false);
+            assert_eq!(
+                bits(tracked.position.as_flattened()),
+                bits(alone.position.as_flattened())
+            );
+            assert_eq!(
+                bits(tracked.velocity.as_flattened()),
+                bits(alone.velocity.as_flattened())
+            );
+            assert_eq!(
+                bits(tracked.stress.as_flattened()),
+                bits(alone.stress.as_flattened())
+            );
+            assert_eq!(bits(&tracked.volume), bits(&alone.volume));
+            assert_eq!(bits(&tracked.internal_energy), bits(&alone.internal_energy));
+            assert!(alone.deformation_gradient.iter().all(|f| *f == IDENTITY));
+            let v0 = 0.05f64.powi(3);
+            for (f, v) in tracked.deformation_gradient.iter().zip(&tracked.volume) {
+                assert!(*f != IDENTITY);
+                assert!((det(f) - v / v0).abs() < 1e-12, "{order:?} {}", det(f));
+            }
+        }
     }
 }
