@@ -7,13 +7,14 @@
 //! crossed x = L - h), or more points in the end cell.
 //!
 //! `cargo run --release -p mpm --example bar_free_end_energy [cells per length] [usf|usl|musl]
-//! [flip fraction] [cfl] [points per cell along x]` (defaults 100, usf, 1, 0.2, 2).
+//! [flip fraction] [cfl] [points per cell along x] [s1|gimp]` (defaults 100, usf, 1, 0.2, 2,
+//! s1).
 
 use grid::Grid;
 use mpm::shape_functions::Lattice;
 use mpm::{
-    DomainFaces, FaceCondition, IsotropicSolid, SolidBody, SolidPoints, SolidSettings, UpdateOrder,
-    VertexConstraints,
+    DomainFaces, FaceCondition, IsotropicSolid, ShapeFunction, SolidBody, SolidPoints,
+    SolidSettings, UpdateOrder, VertexConstraints,
 };
 
 fn main() {
@@ -27,10 +28,23 @@ fn main() {
     let flip: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1.0);
     let cfl: f64 = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(0.2);
     let per_cell: usize = args.get(5).and_then(|s| s.parse().ok()).unwrap_or(2);
+    let shape = match args.get(6).map(String::as_str) {
+        Some("gimp") => ShapeFunction::Gimp,
+        _ => ShapeFunction::Linear,
+    };
     let length = 25.0;
     let h = length / cells_per_length as f64;
     let cells_x = cells_per_length + cells_per_length / 5;
-    let grid = Grid::from_spacing([0.0; 3], [h, h, h], [cells_x, 1, 1]).expect("grid");
+    // GIMP: one cell of grid below the fixed end, whose two vertex planes (x = -h, 0) are
+    // held, so that the first points' supports stay inside the grid
+    let gimp = shape == ShapeFunction::Gimp;
+    let below = if gimp { 1 } else { 0 };
+    let grid = Grid::from_spacing(
+        [-(below as f64) * h, 0.0, 0.0],
+        [h, h, h],
+        [cells_x + below, 1, 1],
+    )
+    .expect("grid");
     let lat = Lattice::new(&grid);
     let pts = SolidPoints::fill_box(
         &lat,
@@ -49,11 +63,26 @@ fn main() {
     )
     .expect("points");
     let mut faces = DomainFaces::free().with_inactive_axes_symmetric(&grid);
-    faces.lower[0] = FaceCondition::Fixed;
+    if !gimp {
+        faces.lower[0] = FaceCondition::Fixed;
+    }
+    let mut constraints = VertexConstraints::from_faces(&grid, &faces);
+    if gimp {
+        for k in 0..2 {
+            for j in 0..2 {
+                for i in 0..2 {
+                    constraints
+                        .fix_velocity(lat.vertex(i, j, k), [true, false, false])
+                        .expect("vertex");
+                }
+            }
+        }
+    }
     let settings = SolidSettings {
         flip_fraction: flip,
         order,
         points_per_cell: [per_cell, 1, 1],
+        shape,
         ..SolidSettings::default()
     };
     let mut body = SolidBody::new(
@@ -62,7 +91,7 @@ fn main() {
         IsotropicSolid::elastic(100.0, 0.0),
         1.0,
         settings,
-        VertexConstraints::from_faces(&grid, &faces),
+        constraints,
     )
     .expect("body");
     let dt = body.stable_time_step(cfl);
@@ -91,7 +120,7 @@ fn main() {
         e = e1;
     }
     println!(
-        "N={cells_per_length} ({per_cell} points per cell) {order:?} flip {flip} CFL {cfl}: energy drift over 10 periods {:+.3e}; of it with the last point beyond x = L {:+.3e} ({} steps), alone in the end cell {:+.3e} ({} steps), more points in the end cell {:+.3e} ({} steps)",
+        "N={cells_per_length} ({per_cell} points per cell, {shape:?}) {order:?} flip {flip} CFL {cfl}: energy drift over 10 periods {:+.3e}; of it with the last point beyond x = L {:+.3e} ({} steps), alone in the end cell {:+.3e} ({} steps), more points in the end cell {:+.3e} ({} steps)",
         (e - e0) / e0,
         change[0],
         count[0],

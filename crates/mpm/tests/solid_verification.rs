@@ -23,20 +23,32 @@ fn bar(cells_per_length: usize, flip: f64, order: UpdateOrder, periods: f64) -> 
         order,
         periods,
         VertexMassRule::SameAsMomentum,
+        ShapeFunction::Linear,
     )
 }
 
+/// The bar with `shape`: for GIMP the grid has one more cell below the fixed end, whose two
+/// vertex planes (x = -h and 0) are held, so that the first points' supports stay inside
+/// the grid.
 fn bar_with(
     cells_per_length: usize,
     flip: f64,
     order: UpdateOrder,
     periods: f64,
     mass_rule: VertexMassRule,
+    shape: ShapeFunction,
 ) -> BarRun {
     let length = 25.0;
     let h = length / cells_per_length as f64;
     let cells_x = cells_per_length + cells_per_length / 5;
-    let grid = Grid::from_spacing([0.0; 3], [h, h, h], [cells_x, 1, 1]).unwrap();
+    let gimp = shape == ShapeFunction::Gimp;
+    let below = if gimp { 1 } else { 0 };
+    let grid = Grid::from_spacing(
+        [-(below as f64) * h, 0.0, 0.0],
+        [h, h, h],
+        [cells_x + below, 1, 1],
+    )
+    .unwrap();
     let lat = Lattice::new(&grid);
     let pts = SolidPoints::fill_box(
         &lat,
@@ -55,11 +67,26 @@ fn bar_with(
     )
     .unwrap();
     let mut faces = DomainFaces::free().with_inactive_axes_symmetric(&grid);
-    faces.lower[0] = FaceCondition::Fixed;
+    if !gimp {
+        faces.lower[0] = FaceCondition::Fixed;
+    }
+    let mut constraints = VertexConstraints::from_faces(&grid, &faces);
+    if gimp {
+        for k in 0..2 {
+            for j in 0..2 {
+                for i in 0..2 {
+                    constraints
+                        .fix_velocity(lat.vertex(i, j, k), [true, false, false])
+                        .unwrap();
+                }
+            }
+        }
+    }
     let settings = SolidSettings {
         flip_fraction: flip,
         order,
         mass_rule,
+        shape,
         points_per_cell: [2, 1, 1],
         ..SolidSettings::default()
     };
@@ -69,7 +96,7 @@ fn bar_with(
         IsotropicSolid::elastic(100.0, 0.0),
         1.0,
         settings,
-        VertexConstraints::from_faces(&grid, &faces),
+        constraints,
     )
     .unwrap();
     let dt = body.stable_time_step(0.2);
@@ -129,6 +156,7 @@ fn bar_axial_vibration_period_within_one_percent_and_energy_drifts() {
         UpdateOrder::Usl,
         10.0,
         VertexMassRule::NearestVertex,
+        ShapeFunction::Linear,
     );
     println!(
         "verify: bar L=25 N=25 FLIP USL, S0 vertex mass: period = {:.5}, energy drift over 10 periods = {:.3e}",
@@ -151,6 +179,40 @@ fn bar_axial_vibration_period_within_one_percent_and_energy_drifts() {
             "{order:?}: drift {}",
             r.energy_drift
         );
+    }
+}
+
+/// The free end's energy error of S1 is its cell-crossing error: with GIMP every order
+/// with pure FLIP keeps the bar's energy to 1e-3 over 10 periods where its last points
+/// cross vertex planes (N = 50 and 100; S1 drifts there by +3.0 % and +14.5 % with USF,
+/// -7.1 % and -18 % with USL), and the period within 1 %.
+#[test]
+fn with_gimp_every_order_keeps_the_bar_energy_where_its_end_crosses_cells() {
+    for cells in [50, 100] {
+        for order in [UpdateOrder::Usf, UpdateOrder::Usl, UpdateOrder::Musl] {
+            let r = bar_with(
+                cells,
+                1.0,
+                order,
+                10.0,
+                VertexMassRule::SameAsMomentum,
+                ShapeFunction::Gimp,
+            );
+            println!(
+                "verify: bar L=25 N={cells} FLIP {order:?} GIMP period = {:.5} (exact 10), energy drift over 10 periods = {:.3e}",
+                r.period, r.energy_drift
+            );
+            assert!(
+                (r.period - 10.0).abs() < 0.1,
+                "{order:?} N={cells}: period {}",
+                r.period
+            );
+            assert!(
+                r.energy_drift.abs() < 1e-3,
+                "{order:?} N={cells}: drift {}",
+                r.energy_drift
+            );
+        }
     }
 }
 
@@ -209,6 +271,8 @@ fn verify_bar_axial_vibration() {
     //   up to a whole point's mass, all of it the last point's), -2.0 % with two points in
     //   the end cell (6566 steps); USL loses -12.9 %, -8.1 %, +3.0 % in the same states.
     //   In USF the gradient velocity of such a vertex is that point's own velocity.
+    // - it is S1's cell-crossing error: with GIMP the drift of every order with FLIP is
+    //   below 2e-4 at N = 50 and 100 (`with_gimp_every_order_keeps_the_bar_energy_...`).
     // Asserted: the period for every order at every N; USL FLIP loses, never gains,
     // energy; MUSL FLIP drifts by less than 5 %.
     for cells in [25, 50, 100] {
