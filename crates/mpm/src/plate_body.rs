@@ -93,6 +93,18 @@ pub struct PlateSettings {
     /// Velocity damping `c` (1/s): `u^L <- u^L / (1 + c dt)` at the vertices, for dynamic
     /// relaxation to static solutions; 0 for dynamics.
     pub damping: f64,
+    /// Vertices holding less than this fraction of the mean point mass enter the velocity
+    /// gradients of the stress update (the layers' rates of deformation and the transverse
+    /// shear) with their projected, start-of-step velocity instead of the updated one: the
+    /// solids' rule against vertices that points reach only with small weights
+    /// ([`crate::SolidSettings::small_mass_fraction`]), whose acceleration is of order
+    /// `1 / S` while their gradient weight is not small. The FLIP increments and positions
+    /// keep the updated velocity (momentum stays exact). 0 disables it. The default is 5 %:
+    /// without it the one-cell-long quarter cylinder under internal pressure (R/dx = 16,
+    /// points dx/3 apart) blew up within 320 steps at half the explicit limit, unscaled and
+    /// with rotary-inertia scaling; with it, it breathes for 5 periods, and the sphere's
+    /// half first peak moves closer to membrane theory (R/dx 16: 1.030 to 1.020 of `w_s`).
+    pub small_mass_fraction: f64,
 }
 
 impl Default for PlateSettings {
@@ -104,6 +116,7 @@ impl Default for PlateSettings {
             shear_integration: ShearIntegration::CellCentre,
             rotation: FrameRotation::Dienes,
             damping: 0.0,
+            small_mass_fraction: 5e-2,
         }
     }
 }
@@ -776,6 +789,23 @@ impl<M: StressUpdate> PlateBody<M> {
         let alpha = st.flip_fraction;
         let field = &self.field;
         let model = &self.model;
+        // the velocity each vertex contributes to the gradients (see
+        // `PlateSettings::small_mass_fraction`)
+        let min_mass = st.small_mass_fraction * self.points.mass.iter().sum::<f64>()
+            / self.points.len().max(1) as f64;
+        let gradient_velocity: Vec<Vec3> = field
+            .sums
+            .par_iter()
+            .zip(field.velocity.par_iter().zip(&field.velocity_new))
+            .map(|(s, (vo, vn))| {
+                if s.mass > 0.0 && s.mass < min_mass {
+                    *vo
+                } else {
+                    *vn
+                }
+            })
+            .collect();
+        let gradient_velocity = &gradient_velocity;
         // reduced shear: the cell means of the points' own shear strain rates
         // `I_s grad u^T n + I_s r`, evaluated with the new vertex fields
         let shared_shear = if centre {
@@ -790,7 +820,7 @@ impl<M: StressUpdate> PlateBody<M> {
                     let mut gun = [0.0; 3];
                     let mut rp = [0.0; 3];
                     visit(&gmap, &s, |v, w, g| {
-                        let un = dot(field.velocity_new[v], n);
+                        let un = dot(gradient_velocity[v], n);
                         let rn = field.rotation_rate_new[v];
                         for a in 0..3 {
                             gun[a] += un * g[a];
@@ -864,10 +894,11 @@ impl<M: StressUpdate> PlateBody<M> {
                             rpic[a] += w * rn[a];
                             dr[a] += w * (rn[a] - ro[a]);
                             rc[a] += wc * rn[a];
+                            let vg = gradient_velocity[v][a];
                             for b in 0..3 {
-                                gu[a][b] += vn[a] * g[b];
+                                gu[a][b] += vg * g[b];
                                 gr[a][b] += rn[a] * g[b];
-                                guc[a][b] += vn[a] * gc[b];
+                                guc[a][b] += vg * gc[b];
                             }
                         }
                     });

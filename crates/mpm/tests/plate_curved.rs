@@ -110,6 +110,8 @@ struct Case {
     uncorrected_membrane: bool,
     /// Instead, the step as this fraction of `h_grid / c` and this rotary-inertia scale.
     fixed_step: Option<(f64, f64)>,
+    /// [`PlateSettings::small_mass_fraction`].
+    small_mass_fraction: f64,
 }
 
 #[derive(Debug, Clone)]
@@ -186,6 +188,7 @@ fn build(case: &Case) -> PlateBody<SolidModel> {
     };
     let settings = PlateSettings {
         shear_integration: case.shear,
+        small_mass_fraction: case.small_mass_fraction,
         ..PlateSettings::default()
     };
     let mut body = PlateBody::new(
@@ -343,7 +346,7 @@ fn run(case: &Case) -> Outcome {
 
 fn print(case: &Case, o: &Outcome) {
     println!(
-        "verify: plate {:?} R/dx={} points {:.2} dx apart, {:?} {}: finished {} after {} steps (dt {:.3e}, \
+        "verify: plate {:?} R/dx={} points {:.2} dx apart, {:?} {}, minimum-mass fraction {}: finished {} after {} steps (dt {:.3e}, \
          rotary-inertia scale {:.1}), max |r| dt {:.2e}, blow-up step {:?}; half first peak / w_s \
          {:.4}, period / exact {:.4}, w/w_s in [{:.3}, {:.3}], time mean {:.4}; area weighted: \
          half first peak {:.4}, time mean {:.4}",
@@ -352,6 +355,7 @@ fn print(case: &Case, o: &Outcome) {
         case.spacing,
         case.shear,
         if case.scaled { "scaled" } else { "unscaled" },
+        case.small_mass_fraction,
         o.finished,
         o.steps,
         o.dt,
@@ -379,6 +383,7 @@ fn case(shape: Shape, cells_per_radius: usize, shear: ShearIntegration, scaled: 
         spacing: 1.0 / 3.0,
         uncorrected_membrane: false,
         fixed_step: None,
+        small_mass_fraction: PlateSettings::default().small_mass_fraction,
     }
 }
 
@@ -414,6 +419,26 @@ fn a_cylinder_breathes_stably_with_the_default_shear() {
         // are reported, not asserted
         assert!(o.finished, "{c:?}: unstable at step {:?}", o.blowup_step);
         assert!(o.w_max < 4.0 && o.w_min > -0.5, "{c:?}: {o:?}");
+    }
+}
+
+/// The one-cell-long cylinder at R/dx = 16 (points dx/3 apart, half the explicit limit),
+/// 2 periods: with the default minimum-mass rule of the gradients it breathes stably,
+/// unscaled and scaled; without it, it blows up (unscaled at step 312, scaled at 219).
+#[test]
+fn the_fine_cylinder_needs_the_minimum_mass_rule_to_stay_stable() {
+    for scaled in [false, true] {
+        let mut c = case(Shape::Cylinder, 16, ShearIntegration::CellCentre, scaled);
+        c.periods = 2.0;
+        let o = run(&c);
+        print(&c, &o);
+        assert!(o.finished, "{c:?}: unstable at step {:?}", o.blowup_step);
+        assert!(o.blowup_step.is_none(), "{c:?}: {o:?}");
+        assert!(o.w_max < 2.5 && o.w_min > -0.3, "{c:?}: {o:?}");
+        c.small_mass_fraction = 0.0;
+        let o = run(&c);
+        print(&c, &o);
+        assert!(!o.finished, "{c:?}: stable without the rule");
     }
 }
 
@@ -506,11 +531,9 @@ fn verify_curved_plates_breathe_as_membrane_theory() {
             let c = case(Shape::Cylinder, cpr, ShearIntegration::CellCentre, scaled);
             let o = run(&c);
             print(&c, &o);
-            // the one-cell-long cylinder at R/dx = 16 blows up (unscaled at step 312, scaled
-            // at step 220): reported, a known gap
-            if cpr == 8 {
-                assert!(o.finished, "{c:?}");
-            }
+            // stable; the period and the peak are reported (the mean radius drifts, see
+            // the module docs)
+            assert!(o.finished, "{c:?}");
         }
     }
     // the seeding of the coupled inflated-shell case (points dx/2 apart): stable, reported
