@@ -299,11 +299,11 @@ fn verify_wing_tank() {
     );
 }
 
-/// The 2x finer preset to 2 ms (2962 steps, 8 to 20 minutes on two cores): the projectile
+/// The 2x finer preset to 2 ms (3090 steps, 8 to 20 minutes on two cores): the projectile
 /// crosses the water fast enough to hit the domain's bottom wall below the bottom panel at
 /// about 400 m/s, is crushed there, and the water jets out of the ruptured bottom panel into
 /// the nearly emptied air there, the hard part of this case. With the preset's 20% PIC share
-/// the ledger's imbalance rises by at most 6.7 J (with 5% the crushed projectile's lone rim
+/// the ledger's imbalance rises by at most 7.1 J (with 5% the crushed projectile's lone rim
 /// points rang on the floor and it rose by 2.6e3 J between 0.64 and 0.69 ms).
 #[test]
 #[ignore = "hard case, full size: cargo xtask stability"]

@@ -16,8 +16,9 @@
 //!   internal force as its work-conjugate (mean dilatation / B-bar: Nagtegaal, Parks & Rice
 //!   1974, Hughes 1980; cell-based F-bar MPM: Coombs et al. 2018 Comput. Geotech. 97:54)
 //!   and a minimum-mass rule for the USL velocity gradient at
-//!   vertices that a point has only just reached — [`solid_body::Dilatation`],
-//!   [`SolidSettings::small_mass_fraction`];
+//!   vertices that a point has only just reached (for plates too) —
+//!   [`solid_body::Dilatation`], [`SolidSettings::small_mass_fraction`],
+//!   [`PlateSettings::small_mass_fraction`];
 //! - Dienes rotation of the stress: Dienes (1979) Acta Mech. 32:217; Hughes & Winget
 //!   (1980) IJNME 15:1862 — over batches of points in [`incremental_kinematics`]; the
 //!   whole stress update of a batch (constitutive update, rotation, `F`, volume, stress
